@@ -1,0 +1,10 @@
+# The one `evgrid` command line. Each subcommand is a cmd_*.cpp that registers itself.
+file(GLOB EVG_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/evgrid/cmd_*.cpp)
+add_executable(evgrid evgrid/main.cpp evgrid/command.cpp evgrid/terminal.cpp ${EVG_COMMAND_SOURCES})
+target_link_libraries(evgrid PRIVATE evg::warnings evg::core evg::io CLI11::CLI11)
+foreach(lib sim mapper metrics)
+  if(TARGET evg::${lib})
+    target_link_libraries(evgrid PRIVATE evg::${lib})
+  endif()
+endforeach()
+set_target_properties(evgrid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

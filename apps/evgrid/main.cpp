@@ -1,0 +1,32 @@
+// evgrid: one command line over the evgrid libraries. Only this layer prints.
+#include <chrono>
+#include <cstdio>
+
+#include "command.hpp"
+#include "evg/core/error.hpp"
+#include "terminal.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"evgrid: 3D occupancy-evidence grids from trinocular stereo, with a synthetic truth"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "evgrid 0.1.0");
+  for (auto& c : evg::app::commands()) c.setup(*app.add_subcommand(c.name, c.help));
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const evg::app::ExitStatus& s) {
+    return s.code;
+  } catch (const evg::Error& e) {
+    std::fprintf(stderr, "evgrid: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "evgrid: internal error: %s\n", e.what());
+    return 70;
+  }
+  std::fprintf(stderr, "evgrid %s: %.2f s, peak memory %.0f MiB\n",
+               app.get_subcommands().front()->get_name().c_str(),
+               evg::app::seconds_since(start), evg::app::peak_memory_mib());
+  return 0;
+}

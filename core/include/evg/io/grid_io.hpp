@@ -1,0 +1,41 @@
+#pragma once
+// The evgrid binary grid format (docs/grid-format.md): an 80-byte little-endian header, then
+// the cells x fastest. Sparse per-cell colours live in a companion format.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "evg/core/grid.hpp"
+
+namespace evg::io {
+
+inline constexpr std::uint32_t kGridFormatVersion = 1;
+
+enum class GridDType : std::uint32_t { kUInt8 = 1, kFloat32 = 2 };
+
+struct GridFileInfo {
+  GridSpec spec;
+  GridDType dtype = GridDType::kFloat32;
+  std::uint32_t version = kGridFormatVersion;
+};
+
+void write_grid(const std::string& path, const DenseGrid<float>& grid);
+void write_grid(const std::string& path, const DenseGrid<std::uint8_t>& grid);
+/// Header only; throws evg::IoError on a bad magic, version, or a size that does not match.
+GridFileInfo read_grid_info(const std::string& path);
+DenseGrid<float> read_grid_f32(const std::string& path);
+DenseGrid<std::uint8_t> read_grid_u8(const std::string& path);
+
+/// Colours of some cells of a grid, sorted by linear cell index (unique).
+struct SparseColours {
+  GridSpec spec;
+  std::vector<std::uint32_t> cells;
+  std::vector<std::array<std::uint8_t, 3>> rgb;  ///< sRGB-free linear 8-bit colour
+  std::vector<float> variance;                   ///< optional: per-cell colour variance
+};
+
+void write_colours(const std::string& path, const SparseColours& colours);
+SparseColours read_colours(const std::string& path);
+
+}  // namespace evg::io

@@ -1,0 +1,18 @@
+#pragma once
+// PNG (8-bit) and OpenEXR (float) images. Writes are atomic.
+#include <string>
+
+#include "evg/core/image.hpp"
+
+namespace evg::io {
+
+/// Reads any 8-bit image OpenImageIO knows (PNG in practice). Throws evg::IoError.
+ImageU8 read_image_u8(const std::string& path);
+/// Reads a float image (OpenEXR depth: one channel, metres).
+ImageF read_image_f32(const std::string& path);
+
+void write_png(const std::string& path, const ImageU8& image);
+/// Writes an OpenEXR file with float channels (zip-compressed, lossless).
+void write_exr(const std::string& path, const ImageF& image);
+
+}  // namespace evg::io

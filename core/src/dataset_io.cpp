@@ -1,0 +1,183 @@
+#include <filesystem>
+#include <fstream>
+
+#include "evg/core/error.hpp"
+#include "evg/io/atomic_file.hpp"
+#include "evg/io/dataset.hpp"
+#include "json_geometry.hpp"
+
+namespace evg::io {
+using detail::get;
+using detail::json;
+
+const char* to_string(ViewKind k) { return k == ViewKind::kGround ? "ground" : "overhead"; }
+
+namespace {
+
+json load_json(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw IoError(file, "cannot open (is this a data set directory?)");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw IoError(file, std::string("not valid JSON: ") + e.what());
+  }
+}
+
+void save_json(const std::string& file, const json& j) {
+  write_atomically(file, [&](const std::string& tmp) {
+    std::ofstream out(tmp);
+    out << j.dump(1) << "\n";
+    if (!out.flush()) throw IoError(file, "write failed");
+  });
+}
+
+void check_schema(const json& j, const std::string& file, const char* format) {
+  if (get<std::string>(j, "format", file, "") != format)
+    throw InputError(file, 0, "format", std::string("is not '") + format + "'");
+  const int v = get<int>(j, "schema_version", file, "");
+  if (v != kDatasetSchemaVersion)
+    throw InputError(file, 0, "schema_version",
+                     "is " + std::to_string(v) + "; this build reads " +
+                         std::to_string(kDatasetSchemaVersion));
+}
+
+ViewKind kind_from(const std::string& s, const std::string& file, const std::string& where) {
+  if (s == "ground") return ViewKind::kGround;
+  if (s == "overhead") return ViewKind::kOverhead;
+  throw InputError(file, 0, where + ".kind", "must be 'ground' or 'overhead', got '" + s + "'");
+}
+
+void check_per_camera(const std::vector<std::string>& v, std::size_t n, const std::string& file,
+                      const std::string& key) {
+  if (!v.empty() && v.size() != n)
+    throw InputError(file, 0, key, "lists " + std::to_string(v.size()) + " images for " +
+                                       std::to_string(n) + " cameras");
+}
+
+}  // namespace
+
+Dataset read_dataset(const std::string& dir) {
+  const std::string file = dir + "/dataset.json";
+  const json j = load_json(file);
+  check_schema(j, file, "evgrid-dataset");
+  Dataset d;
+  d.root = dir;
+  d.name = get<std::string>(j, "name", file, "");
+  d.seed = get<std::uint64_t>(j, "seed", file, "");
+  d.grid = detail::grid_from_json(get<json>(j, "grid", file, ""), file, "grid");
+  d.floor_z = get<double>(j, "floor_z", file, "");
+  d.rig = detail::rig_from_json(get<json>(j, "rig", file, ""), file, "rig");
+  const json views = get<json>(j, "views", file, "");
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const std::string where = "views[" + std::to_string(i) + "]";
+    const json& v = views[i];
+    ViewRecord r;
+    r.id = get<std::string>(v, "id", file, where);
+    r.kind = kind_from(get<std::string>(v, "kind", file, where), file, where);
+    r.stop = get<int>(v, "stop", file, where);
+    r.heading_rad = get<double>(v, "heading_rad", file, where);
+    r.T_world_rig = detail::pose_from_json(get<json>(v, "T_world_rig", file, where), file, where + ".T_world_rig");
+    r.textured = get<std::vector<std::string>>(v, "textured", file, where);
+    r.plain = get<std::vector<std::string>>(v, "plain", file, where);
+    check_per_camera(r.textured, d.rig.size(), file, where + ".textured");
+    check_per_camera(r.plain, d.rig.size(), file, where + ".plain");
+    d.views.push_back(std::move(r));
+  }
+  return d;
+}
+
+void write_dataset(const std::string& dir, const Dataset& d) {
+  json views = json::array();
+  for (const auto& r : d.views)
+    views.push_back({{"id", r.id},
+                     {"kind", to_string(r.kind)},
+                     {"stop", r.stop},
+                     {"heading_rad", r.heading_rad},
+                     {"T_world_rig", detail::to_json(r.T_world_rig)},
+                     {"textured", r.textured},
+                     {"plain", r.plain}});
+  const json j = {{"format", "evgrid-dataset"},
+                  {"schema_version", kDatasetSchemaVersion},
+                  {"name", d.name},
+                  {"seed", d.seed},
+                  {"grid", detail::to_json(d.grid)},
+                  {"floor_z", d.floor_z},
+                  {"rig", detail::to_json(d.rig)},
+                  {"views", views}};
+  save_json(dir + "/dataset.json", j);
+}
+
+DatasetTruth read_truth(const std::string& dir) {
+  const std::string file = dir + "/truth/truth.json";
+  const json j = load_json(file);
+  check_schema(j, file, "evgrid-truth");
+  DatasetTruth t;
+  t.rig = detail::rig_from_json(get<json>(j, "rig", file, ""), file, "rig");
+  const json cams = get<json>(j, "imperfections", file, "");
+  for (std::size_t i = 0; i < cams.size(); ++i) {
+    const std::string where = "imperfections[" + std::to_string(i) + "]";
+    CameraImperfections c;
+    const auto g = get<std::vector<double>>(cams[i], "gamma", file, where);
+    if (g.size() != 3) throw InputError(file, 0, where + ".gamma", "needs 3 numbers");
+    c.gamma = Vec3(g[0], g[1], g[2]);
+    c.noise_sigma = get<double>(cams[i], "noise_sigma", file, where);
+    c.blur_x_px = get<double>(cams[i], "blur_x_px", file, where);
+    c.blur_y_px = get<double>(cams[i], "blur_y_px", file, where);
+    t.cameras.push_back(c);
+  }
+  t.calibration_residual_px = get<double>(j, "calibration_residual_px", file, "");
+  const json pn = get<json>(j, "pose_noise", file, "");
+  t.pose_noise.jitter_m = get<double>(pn, "jitter_m", file, "pose_noise");
+  t.pose_noise.jitter_rad = get<double>(pn, "jitter_rad", file, "pose_noise");
+  t.pose_noise.drift_m_per_stop = get<double>(pn, "drift_m_per_stop", file, "pose_noise");
+  t.pose_noise.drift_rad_per_stop = get<double>(pn, "drift_rad_per_stop", file, "pose_noise");
+  t.material_names = get<std::vector<std::string>>(j, "material_names", file, "");
+  const json views = get<json>(j, "views", file, "");
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const std::string where = "views[" + std::to_string(i) + "]";
+    TruthView v;
+    v.id = get<std::string>(views[i], "id", file, where);
+    v.T_world_rig = detail::pose_from_json(get<json>(views[i], "T_world_rig", file, where), file,
+                                           where + ".T_world_rig");
+    v.depth = get<std::vector<std::string>>(views[i], "depth", file, where);
+    v.material = get<std::vector<std::string>>(views[i], "material", file, where);
+    t.views.push_back(std::move(v));
+  }
+  t.occupancy = get<std::string>(j, "occupancy", file, "");
+  t.albedo = get<std::string>(j, "albedo", file, "");
+  return t;
+}
+
+void write_truth(const std::string& dir, const DatasetTruth& t) {
+  json cams = json::array();
+  for (const auto& c : t.cameras)
+    cams.push_back({{"gamma", {c.gamma.x(), c.gamma.y(), c.gamma.z()}},
+                    {"noise_sigma", c.noise_sigma},
+                    {"blur_x_px", c.blur_x_px},
+                    {"blur_y_px", c.blur_y_px}});
+  json views = json::array();
+  for (const auto& v : t.views)
+    views.push_back({{"id", v.id},
+                     {"T_world_rig", detail::to_json(v.T_world_rig)},
+                     {"depth", v.depth},
+                     {"material", v.material}});
+  const json j = {
+      {"format", "evgrid-truth"},
+      {"schema_version", kDatasetSchemaVersion},
+      {"rig", detail::to_json(t.rig)},
+      {"imperfections", cams},
+      {"calibration_residual_px", t.calibration_residual_px},
+      {"pose_noise",
+       {{"jitter_m", t.pose_noise.jitter_m},
+        {"jitter_rad", t.pose_noise.jitter_rad},
+        {"drift_m_per_stop", t.pose_noise.drift_m_per_stop},
+        {"drift_rad_per_stop", t.pose_noise.drift_rad_per_stop}}},
+      {"material_names", t.material_names},
+      {"views", views},
+      {"occupancy", t.occupancy},
+      {"albedo", t.albedo}};
+  save_json(dir + "/truth/truth.json", j);
+}
+
+}  // namespace evg::io

@@ -1,0 +1,1 @@
+# evg::mapper (see mapper/README or docs/architecture.md)

@@ -1,0 +1,1 @@
+# evg::metrics (see metrics/README or docs/architecture.md)

@@ -1,0 +1,1 @@
+# evg::sim (see sim/README or docs/architecture.md)

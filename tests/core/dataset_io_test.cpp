@@ -1,0 +1,122 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "evg/core/error.hpp"
+#include "evg/io/atomic_file.hpp"
+#include "evg/io/dataset.hpp"
+#include "evg/test/temp_dir.hpp"
+
+namespace evg::io {
+namespace {
+Dataset sample() {
+  Dataset d;
+  d.name = "t";
+  d.seed = 42;
+  d.grid.dims = CellIndex(8, 8, 4);
+  d.floor_z = 0.01;
+  d.rig = make_equilateral_rig({});
+  d.rig.cameras[1].model.k1 = -0.05;
+  ViewRecord v;
+  v.id = "v000";
+  v.stop = 0;
+  v.heading_rad = 1.5;
+  v.T_world_rig = make_pose(Vec3(1, 2, 0.5), 0.3, 0.01, -0.02);
+  v.textured = {"a0.png", "a1.png", "a2.png"};
+  v.plain = {"b0.png", "b1.png", "b2.png"};
+  d.views.push_back(v);
+  v.id = "o000";
+  v.kind = ViewKind::kOverhead;
+  v.textured.clear();
+  d.views.push_back(v);
+  return d;
+}
+}  // namespace
+
+TEST(DatasetIo, RoundTrips) {
+  test::TempDir tmp;
+  const Dataset d = sample();
+  write_dataset(tmp.path(), d);
+  const Dataset r = read_dataset(tmp.path());
+  EXPECT_EQ(r.root, tmp.path());
+  EXPECT_EQ(r.seed, 42u);
+  EXPECT_EQ(r.grid, d.grid);
+  ASSERT_EQ(r.rig.size(), 3u);
+  EXPECT_DOUBLE_EQ(r.rig.cameras[1].model.k1, -0.05);
+  EXPECT_TRUE(r.rig.cameras[2].T_rig_camera.isApprox(d.rig.cameras[2].T_rig_camera, 1e-12));
+  ASSERT_EQ(r.views.size(), 2u);
+  EXPECT_TRUE(r.views[0].T_world_rig.isApprox(d.views[0].T_world_rig, 1e-12));
+  EXPECT_EQ(r.views[1].kind, ViewKind::kOverhead);
+  EXPECT_TRUE(r.views[1].textured.empty());
+  EXPECT_EQ(r.path(r.views[0].plain[2]), tmp.path() + "/b2.png");
+}
+
+TEST(DatasetIo, TruthRoundTrips) {
+  test::TempDir tmp;
+  std::filesystem::create_directories(tmp.file("truth"));
+  DatasetTruth t;
+  t.rig = make_equilateral_rig({});
+  t.cameras.resize(3);
+  t.cameras[2].gamma = Vec3(1.1, 0.9, 1.2);
+  t.pose_noise.jitter_m = 0.01;
+  t.material_names = {"carpet", "door"};
+  t.views.push_back({"v000", make_pose(Vec3(1, 1, 1), 1), {"d0.exr"}, {"m0.png"}});
+  t.occupancy = "truth/occupancy.evg";
+  write_truth(tmp.path(), t);
+  const DatasetTruth r = read_truth(tmp.path());
+  EXPECT_TRUE(r.cameras[2].gamma.isApprox(t.cameras[2].gamma));
+  EXPECT_DOUBLE_EQ(r.pose_noise.jitter_m, 0.01);
+  EXPECT_EQ(r.material_names, t.material_names);
+  EXPECT_EQ(r.views[0].depth[0], "d0.exr");
+}
+
+TEST(DatasetIo, MissingKeyIsNamed) {
+  test::TempDir tmp;
+  std::ofstream(tmp.file("dataset.json")) << R"({"format":"evgrid-dataset","schema_version":1,"name":"x"})";
+  try {
+    read_dataset(tmp.path());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "seed");
+    EXPECT_EQ(e.file(), tmp.file("dataset.json"));
+  }
+}
+
+TEST(DatasetIo, NewerSchemaIsRejected) {
+  test::TempDir tmp;
+  std::ofstream(tmp.file("dataset.json")) << R"({"format":"evgrid-dataset","schema_version":99})";
+  EXPECT_THROW(read_dataset(tmp.path()), InputError);
+}
+
+TEST(DatasetIo, ImageCountMustMatchCameras) {
+  test::TempDir tmp;
+  Dataset d = sample();
+  d.views[0].plain.pop_back();
+  write_dataset(tmp.path(), d);
+  try {
+    read_dataset(tmp.path());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "views[0].plain");
+  }
+}
+
+TEST(StagingDir, NothingAppearsUnlessCommitted) {
+  test::TempDir tmp;
+  const std::string out = tmp.file("run");
+  {
+    StagingDir s(out);
+    std::ofstream(s.path() + "/x") << "1";
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  {
+    StagingDir s(out);
+    std::ofstream(s.path() + "/x") << "2";
+    s.commit();
+  }
+  EXPECT_TRUE(std::filesystem::exists(out + "/x"));
+}
+
+}  // namespace evg::io

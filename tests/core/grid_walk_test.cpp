@@ -1,0 +1,68 @@
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "evg/core/grid_walk.hpp"
+
+namespace evg {
+namespace {
+GridSpec unit_grid() {
+  GridSpec s;
+  s.dims = CellIndex(10, 10, 10);
+  s.cell_size = 1.0;
+  return s;
+}
+}  // namespace
+
+TEST(GridWalk, AxisAlignedSegmentVisitsEachCellOnce) {
+  std::vector<CellIndex> cells;
+  walk_segment(unit_grid(), Vec3(0.5, 0.5, 0.5), Vec3(5.5, 0.5, 0.5), [&](const CellIndex& c, double, double) {
+    cells.push_back(c);
+    return true;
+  });
+  ASSERT_EQ(cells.size(), 6u);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(cells[i], CellIndex(i, 0, 0));
+}
+
+TEST(GridWalk, ClipsToTheGridAndReportsDistances) {
+  double first_t = -1, last_exit = -1;
+  int n = walk_segment(unit_grid(), Vec3(-5, 0.5, 0.5), Vec3(20, 0.5, 0.5), [&](const CellIndex&, double t0, double t1) {
+    if (first_t < 0) first_t = t0;
+    last_exit = t1;
+    return true;
+  });
+  EXPECT_EQ(n, 10);
+  EXPECT_NEAR(first_t, 5.0, 1e-6);
+  EXPECT_NEAR(last_exit, 15.0, 1e-6);
+}
+
+TEST(GridWalk, StopsEarly) {
+  int n = walk_segment(unit_grid(), Vec3(0.5, 0.5, 0.5), Vec3(9.5, 9.5, 9.5),
+                       [&](const CellIndex&, double, double) { return false; });
+  EXPECT_EQ(n, 1);
+}
+
+// Property: every visited cell is face-adjacent to the previous one and contains a point of
+// the segment; the cell of each endpoint is visited.
+TEST(GridWalk, RandomSegmentsAreConnectedAndCoverEndpoints) {
+  const GridSpec s = unit_grid();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.01, 9.99);
+  for (int trial = 0; trial < 500; ++trial) {
+    const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng));
+    std::vector<CellIndex> cells;
+    walk_segment(s, a, b, [&](const CellIndex& c, double t0, double t1) {
+      const Vec3 mid = a + (b - a).normalized() * (0.5 * (t0 + t1));
+      EXPECT_EQ(s.cell_of(mid), c);
+      cells.push_back(c);
+      return true;
+    });
+    ASSERT_FALSE(cells.empty());
+    EXPECT_EQ(cells.front(), s.cell_of(a));
+    EXPECT_EQ(cells.back(), s.cell_of(b));
+    for (std::size_t i = 1; i < cells.size(); ++i) EXPECT_EQ((cells[i] - cells[i - 1]).cwiseAbs().sum(), 1);
+  }
+}
+
+}  // namespace evg
