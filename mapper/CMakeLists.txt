@@ -1,1 +1,22 @@
-# evg::mapper (see mapper/README or docs/architecture.md)
+# evg::mapper: stereo, evidence, registration, colour, learning. Never depends on sim.
+find_package(octomap REQUIRED)
+find_package(NLopt REQUIRED)
+file(GLOB EVG_MAPPER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+evg_module(mapper
+  SOURCES ${EVG_MAPPER_SOURCES}
+  PUBLIC evg::core evg::io
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} NLopt::nlopt)
+if(TARGET evg_mapper)
+  target_include_directories(evg_mapper PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+endif()
+if(TARGET evg_mapper AND EVG_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+  file(GLOB EVG_MAPPER_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  if(EVG_MAPPER_BENCH)
+    find_package(OpenCV REQUIRED COMPONENTS core calib3d imgproc)
+    add_executable(bench_mapper ${EVG_MAPPER_BENCH})
+    target_link_libraries(bench_mapper PRIVATE evg::warnings evg::mapper TBB::tbb
+                          ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} benchmark::benchmark_main)
+    target_include_directories(bench_mapper PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+    target_compile_definitions(bench_mapper PRIVATE EVG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endif()

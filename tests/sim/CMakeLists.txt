@@ -1,0 +1,9 @@
+# One test executable per *_test.cpp, so one unit's breakage does not hide the others.
+file(GLOB EVG_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(NOT TARGET evg_sim)
+  return()
+endif()
+foreach(src ${EVG_SIM_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  evg_test(sim_${name} SOURCES ${src} LIBS evg::sim evg::test_support)
+endforeach()
