@@ -1,11 +1,12 @@
 # evg::sim: scenes, Embree rendering, exact truth. Heavy libraries stay private.
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
+find_package(yaml-cpp REQUIRED)
 file(GLOB EVG_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 evg_module(sim
   SOURCES ${EVG_SIM_SOURCES}
   PUBLIC evg::core evg::io
-  PRIVATE embree assimp::assimp TBB::tbb OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+  PRIVATE embree assimp::assimp yaml-cpp TBB::tbb OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 if(TARGET evg_sim AND EVG_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench)
   file(GLOB EVG_SIM_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   if(EVG_SIM_BENCH)
