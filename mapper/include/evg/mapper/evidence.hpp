@@ -1,0 +1,84 @@
+#pragma once
+// Probability along a ray -> a cone of log-odds evidence (docs/sensor-model.md).
+// The backbone along the ray is the probability curve convolved with the geometric range
+// uncertainty sigma_r = range_sigma_px r^2 / (f b); the cross-section sweeps it sideways; the
+// cone is its rotation about the ray. rasterise_cone() is the fast kernel (slices along the
+// ray's major axis, tabulated backbone); rasterise_cone_reference() the plain one it is tested
+// against (every cell of the cone's bounding box, analytic backbone).
+#include <cstdint>
+#include <vector>
+
+#include "evg/core/grid.hpp"
+#include "evg/core/rig.hpp"
+#include "evg/mapper/match_curve.hpp"
+#include "evg/mapper/sensor_model.hpp"
+
+namespace evg::mapper {
+
+/// What range uncertainty needs of a camera: its focal length and its stereo baseline.
+struct RayGeometry {
+  double focal_px = 554.0;   ///< interest camera's focal length [px]
+  double baseline_m = 0.12;  ///< mean distance to the rig's other cameras [m]
+};
+
+/// Per rig camera. Throws evg::ShapeError for a rig of fewer than two cameras.
+[[nodiscard]] std::vector<RayGeometry> ray_geometry(const Rig& rig);
+
+/// One significant hypothesis: its range, posterior probability and range sigma.
+struct RangePeak {
+  double range = 0;        ///< [m]
+  double probability = 0;  ///< [1]
+  double sigma = 0;        ///< [m]
+};
+
+/// A ray ready to rasterise.
+struct EvidenceRay {
+  Vec3 origin_world{0, 0, 0};
+  Vec3 direction_world{1, 0, 0};  ///< unit
+  double tan_half_angle = 0;      ///< cone half angle, tangent
+  std::vector<RangePeak> peaks;   ///< sorted by range
+  double t_begin = 0;             ///< evidence starts here along the ray [m]
+  double t_end = 0;               ///< and ends here [m]
+  [[nodiscard]] bool empty() const { return peaks.empty() || !(t_end > t_begin); }
+};
+
+/// Builds the ray from a feature and its posterior; hypotheses below 1e-4 of the largest
+/// probability are dropped. Returns an empty ray when the feature is skipped
+/// (min_peak_probability, max_range_m).
+[[nodiscard]] EvidenceRay make_evidence_ray(const RangedFeature& feature,
+                                            const std::vector<double>& probability,
+                                            const RayGeometry& geometry, const SensorModel& model);
+
+/// The backbone at range t [m]: the occupied (>= 0) and empty (>= 0) log-odds components,
+/// before the cross-section weights them.
+struct BackboneSample {
+  double occupied = 0;
+  double empty = 0;
+};
+[[nodiscard]] BackboneSample backbone_at(const EvidenceRay& ray, double t,
+                                         const SensorModel& model);
+
+/// Lateral weight in [0, 1] at distance rho [m] from the axis for half width w [m], edge e [m].
+[[nodiscard]] inline double lateral_weight(double rho, double half_width, double edge) {
+  if (rho <= half_width) return 1.0;
+  const double x = 1.0 - (rho - half_width) / edge;
+  return x > 0 ? x : 0.0;
+}
+
+/// Log-odds to add to one cell.
+struct CellEvidence {
+  std::uint32_t cell;  ///< linear index in the grid
+  float log_odds;
+};
+
+/// Appends the cone's nonzero cells to `out` (each cell once). Fast kernel.
+void rasterise_cone(const EvidenceRay& ray, const SensorModel& model, const GridSpec& spec,
+                    std::vector<CellEvidence>& out);
+/// Same cells and values (within the backbone table's interpolation error), plain loops.
+void rasterise_cone_reference(const EvidenceRay& ray, const SensorModel& model,
+                              const GridSpec& spec, std::vector<CellEvidence>& out);
+
+/// Adds the evidence in order, keeping every cell within [-clamp, clamp].
+void apply_evidence(DenseGrid<float>& grid, const std::vector<CellEvidence>& evidence, float clamp);
+
+}  // namespace evg::mapper

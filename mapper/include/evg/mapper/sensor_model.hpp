@@ -1,0 +1,68 @@
+#pragma once
+// The stereo sensor model: every shape parameter that turns a match curve into a cone of
+// log-odds evidence (docs/sensor-model.md derives each one). Saved and loaded as JSON.
+#include <string>
+#include <vector>
+
+namespace evg::mapper {
+
+struct SensorModel {
+  // Match curve -> probability (Bayes' rule with the curve's own histogram).
+  double noise_sigma_grey = 0.5;      ///< G: noise of the correct match's RMS value [grey levels]
+  int histogram_bins = 16;            ///< H: bins of the curve's own cost histogram
+  double prior_far_bias = 0.5;        ///< default prior P(D=k) ~ 1 + bias * k / (n - 1) [1]
+  double min_peak_probability = 0.0;  ///< rays whose best P(D=k) is below this are skipped [1]
+
+  // Range uncertainty along the ray: sigma_r = range_sigma_px * r^2 / (f b), floored.
+  double range_sigma_px = 0.5;      ///< disparity uncertainty [px]
+  double range_sigma_min_m = 0.01;  ///< smallest range sigma [m]
+  double occupied_sharpness = 1.0;  ///< occupied peak scales as (sigma_min / sigma_r)^this [1]
+
+  // Evidence amplitudes (log-odds).
+  double occupied_weight = 1.5;      ///< log-odds added at a certain, sharp range peak [1]
+  double empty_weight = 0.4;         ///< log-odds removed where the surface is surely beyond [1]
+  double empty_margin_sigmas = 1.5;  ///< empty evidence stops this many sigma_r before a peak
+
+  // Cross-section and cone.
+  double cone_half_width_px = 1.0;      ///< cone half angle, in interest-camera pixels [px]
+  double occupied_lateral_scale = 1.5;  ///< occupied part of the cross-section is this much wider
+  double min_half_width_cells = 0.75;   ///< half width never below this [cells]
+  double lateral_edge_cells = 0.5;      ///< soft edge: weight falls from 1 to 0 over this [cells]
+
+  // Range limits.
+  double min_range_m = 0.15;  ///< no evidence nearer than this to the camera [m]
+  double max_range_m = 8.0;   ///< rays whose best range is beyond this are skipped [m]
+
+  // The grid.
+  double cell_clamp = 8.0;         ///< cell log-odds are kept within [-clamp, +clamp] [1]
+  double prior_probe_scale = 0.5;  ///< Prior Probe: p = 1 / (1 + exp(-scale * L)) [1/log-odds]
+
+  /// Throws evg::InputError naming `where` and the bad key.
+  void validate(const std::string& where = "sensor model") const;
+};
+
+/// A tunable (double) parameter with the bounds learning may explore.
+struct SensorParameter {
+  const char* name;
+  double SensorModel::*member;
+  double lower;
+  double upper;
+  const char* unit;
+};
+
+/// All double parameters of the model, in a fixed order (the JSON keys).
+[[nodiscard]] const std::vector<SensorParameter>& sensor_parameters();
+
+/// JSON text of the model (every key, with "format": "evgrid-sensor-model", "version": 1).
+[[nodiscard]] std::string sensor_model_to_json(const SensorModel& model);
+/// Parses JSON text; missing keys keep their defaults, unknown keys throw evg::InputError
+/// naming `file`, the line and the key. The result is validated.
+[[nodiscard]] SensorModel sensor_model_from_json(const std::string& text,
+                                                 const std::string& file = "<json>");
+
+/// Writes the model atomically. Throws evg::IoError.
+void save_sensor_model(const std::string& path, const SensorModel& model);
+/// Reads and validates a model file. Throws evg::IoError / evg::InputError.
+[[nodiscard]] SensorModel load_sensor_model(const std::string& path);
+
+}  // namespace evg::mapper

@@ -1,0 +1,165 @@
+#include "evg/mapper/map_builder.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <sstream>
+
+#include "evg/core/error.hpp"
+#include "evg/mapper/evidence.hpp"
+#include "evg/mapper/prior_probe.hpp"
+#include "evg/mapper/probability.hpp"
+
+namespace evg::mapper {
+namespace {
+
+constexpr std::size_t kRaysPerTask = 32;
+
+// Phase one of a view: every ray's prior and posterior against the grid as it was before the
+// view, so no ray of the view sees another's evidence.
+std::vector<EvidenceRay> convert_rays(const DenseGrid<float>& grid, const ViewRanges& view,
+                                      const std::vector<RayGeometry>& geometry,
+                                      const SensorModel& model, bool prior_probe) {
+  std::vector<EvidenceRay> rays(view.features.size());
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, rays.size(), kRaysPerTask), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const RangedFeature& f = view.features[i];
+          if (f.best < 0 || f.ranges.empty() || f.camera < 0 ||
+              std::size_t(f.camera) >= geometry.size())
+            continue;
+          const std::vector<double> prior =
+              prior_probe ? probe_prior(grid, f, model) : std::vector<double>();
+          rays[i] =
+              make_evidence_ray(f, range_probabilities(f, model, prior), geometry[f.camera], model);
+        }
+      });
+  return rays;
+}
+
+bool is_view_id(const io::Dataset& dataset, const std::string& s) {
+  return std::any_of(dataset.views.begin(), dataset.views.end(),
+                     [&](const io::ViewRecord& v) { return v.id == s; });
+}
+
+}  // namespace
+
+void MapOptions::validate() const {
+  if (batch_rays == 0) throw InputError("map options", 0, "batch_rays", "must be positive");
+}
+
+MapStats& MapStats::operator+=(const MapStats& o) {
+  views += o.views;
+  rays_added += o.rays_added;
+  rays_skipped += o.rays_skipped;
+  cell_updates += o.cell_updates;
+  return *this;
+}
+
+MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const Rig& rig,
+                           const SensorModel& model, const MapOptions& options) {
+  const std::vector<EvidenceRay> rays =
+      convert_rays(grid, view, ray_geometry(rig), model, options.prior_probe);
+  MapStats stats;
+  stats.views = 1;
+  for (const EvidenceRay& r : rays) (r.empty() ? stats.rays_skipped : stats.rays_added)++;
+  const float clamp = float(model.cell_clamp);
+  for (std::size_t start = 0; start < rays.size(); start += options.batch_rays) {
+    const std::size_t end = std::min(rays.size(), start + options.batch_rays);
+    const std::size_t tasks = (end - start + kRaysPerTask - 1) / kRaysPerTask;
+    std::vector<std::vector<CellEvidence>> buffers(tasks);
+    tbb::parallel_for(std::size_t(0), tasks, [&](std::size_t t) {
+      const std::size_t a = start + t * kRaysPerTask, b = std::min(end, a + kRaysPerTask);
+      for (std::size_t i = a; i < b; ++i) rasterise_cone(rays[i], model, grid.spec(), buffers[t]);
+    });
+    for (const auto& buffer : buffers) {  // in ray order: deterministic sums and clamps
+      apply_evidence(grid, buffer, clamp);
+      stats.cell_updates += buffer.size();
+    }
+  }
+  return stats;
+}
+
+DenseGrid<float> build_map_from_ranges(const GridSpec& spec, const Rig& rig,
+                                       const std::vector<ViewRanges>& views,
+                                       const SensorModel& model, const MapOptions& options,
+                                       const ProgressFn& progress, MapStats* stats) {
+  spec.validate();
+  model.validate();
+  options.validate();
+  DenseGrid<float> grid(spec, 0.0f);
+  MapStats total;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    total += add_view_evidence(grid, views[v], rig, model, options);
+    if (progress) progress("evidence", v + 1, views.size());
+  }
+  if (stats) *stats = total;
+  return grid;
+}
+
+DenseGrid<float> build_map(const io::Dataset& dataset, const std::vector<std::size_t>& views,
+                           const SensorModel& model, const MapOptions& options,
+                           const ProgressFn& progress, MapStats* stats) {
+  dataset.grid.validate();
+  model.validate();
+  options.validate();
+  if (!options.ranger) throw InputError("map options", 0, "ranger", "no stereo front end given");
+  for (std::size_t v : views)
+    if (v >= dataset.views.size())
+      throw InputError(dataset.path("dataset.json"), 0, "views",
+                       "view " + std::to_string(v) + " does not exist");
+  DenseGrid<float> grid(dataset.grid, 0.0f);
+  MapStats total;
+  for (std::size_t n = 0; n < views.size(); ++n) {
+    const ViewRanges ranges = options.ranger(dataset, views[n]);
+    total += add_view_evidence(grid, ranges, dataset.rig, model, options);
+    if (progress) progress("map views", n + 1, views.size());
+  }
+  if (stats) *stats = total;
+  return grid;
+}
+
+std::vector<std::size_t> ground_views(const io::Dataset& dataset) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < dataset.views.size(); ++i)
+    if (dataset.views[i].kind == io::ViewKind::kGround) out.push_back(i);
+  return out;
+}
+
+std::vector<std::size_t> parse_view_list(const io::Dataset& dataset, const std::string& list,
+                                         const std::string& key) {
+  std::vector<std::size_t> out;
+  std::stringstream in(list);
+  std::string item;
+  const std::size_t n = dataset.views.size();
+  auto index_of = [&](const std::string& s) -> std::size_t {
+    for (std::size_t i = 0; i < n; ++i)
+      if (dataset.views[i].id == s) return i;
+    std::size_t used = 0;
+    unsigned long v = 0;
+    try {
+      v = std::stoul(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || s.empty() || v >= n)
+      throw InputError("", 0, key,
+                       "'" + s + "' is neither a view id nor an index below " + std::to_string(n));
+    return std::size_t(v);
+  };
+  while (std::getline(in, item, ',')) {
+    const auto dash = item.find('-', 1);
+    if (dash == std::string::npos || is_view_id(dataset, item)) {
+      out.push_back(index_of(item));
+      continue;
+    }
+    const std::size_t a = index_of(item.substr(0, dash)), b = index_of(item.substr(dash + 1));
+    if (b < a) throw InputError("", 0, key, "range '" + item + "' runs backwards");
+    for (std::size_t i = a; i <= b; ++i) out.push_back(i);
+  }
+  if (out.empty()) throw InputError("", 0, key, "lists no views");
+  return out;
+}
+
+}  // namespace evg::mapper
