@@ -1,0 +1,34 @@
+#pragma once
+// Injected pose noise: the reported rig poses jitter (per view) and drift (a random walk along
+// the traverse) away from the true ones, by seeded, stated amounts (docs/simulate.md).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "evg/io/dataset.hpp"
+#include "evg/sim/traverse.hpp"
+
+namespace evg::sim {
+
+/// Parses a spec such as "jitter=0.01m,0.5deg,drift=0.002m,0.1deg" (also "none", or only some
+/// terms, e.g. "drift=0.2deg"). Lengths take m, cm or mm; angles deg or rad. Throws
+/// evg::InputError (file "--pose-noise", key = the offending term) naming the bad value.
+[[nodiscard]] io::PoseNoise parse_pose_noise(const std::string& spec);
+
+/// The spec parse_pose_noise() reads back to the same amounts, e.g. "jitter=0.01m,0.5deg".
+[[nodiscard]] std::string format_pose_noise(const io::PoseNoise& noise);
+
+/// Throws evg::InputError for a negative, non-finite or implausibly large amount.
+void validate_pose_noise(const io::PoseNoise& noise, const std::string& where = "--pose-noise");
+
+/// Reported T_world_rig per view (same order as `views`).
+/// Drift: a planar random walk started at zero at the first stop; before each later stop the
+/// x and y errors take a N(0, drift_m_per_stop) step each and the yaw error a
+/// N(0, drift_rad_per_stop) step; all headings of one stop share it. The position error is
+/// added in the world frame and the yaw error turns the rig about its own vertical axis.
+/// Jitter: per view, translation N(0, jitter_m) and rotation vector N(0, jitter_rad) on each
+/// rig axis, composed on the right (evg::perturb). Overhead views are fixed mounts: exact.
+[[nodiscard]] std::vector<Pose> reported_poses(const std::vector<PlannedView>& views,
+                                               const io::PoseNoise& noise, std::uint64_t seed);
+
+}  // namespace evg::sim
