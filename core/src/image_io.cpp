@@ -2,6 +2,8 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <cmath>
+
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
 
@@ -45,6 +47,32 @@ void write_png(const std::string& path, const ImageU8& image) {
 
 void write_exr(const std::string& path, const ImageF& image) {
   write_any(path, image, OIIO::TypeDesc::FLOAT, "zip");
+}
+
+void write_gif(const std::string& path, const std::vector<ImageU8>& frames,
+               double frames_per_second) {
+  if (frames.empty()) throw IoError(path, "refusing to write a GIF without frames");
+  if (!(frames_per_second > 0)) throw IoError(path, "frames per second must be positive");
+  for (const ImageU8& f : frames)
+    if (f.width != frames[0].width || f.height != frames[0].height || f.channels != 3)
+      throw IoError(path, "GIF frames must all be 3-channel images of one size");
+  write_atomically(path, [&](const std::string& tmp) {
+    auto out = OIIO::ImageOutput::create(tmp);
+    if (!out || !out->supports("multiimage")) throw IoError(path, "no animated GIF writer");
+    OIIO::ImageSpec spec(frames[0].width, frames[0].height, 3, OIIO::TypeDesc::UINT8);
+    const int fps[2] = {int(std::lround(frames_per_second * 100)), 100};  // a rational
+    spec.attribute("FramesPerSecond", OIIO::TypeRational, fps);
+    spec.attribute("gif:LoopCount", 0);  // forever
+    const std::vector<OIIO::ImageSpec> specs(frames.size(), spec);
+    if (!out->open(tmp, int(specs.size()), specs.data()))
+      throw IoError(path, "cannot open GIF: " + out->geterror());
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      if ((i > 0 && !out->open(tmp, spec, OIIO::ImageOutput::AppendSubimage)) ||
+          !out->write_image(OIIO::TypeDesc::UINT8, frames[i].data.data()))
+        throw IoError(path, "cannot write GIF frame " + std::to_string(i) + ": " + out->geterror());
+    }
+    if (!out->close()) throw IoError(path, "cannot close GIF: " + out->geterror());
+  });
 }
 
 }  // namespace evg::io

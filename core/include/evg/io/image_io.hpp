@@ -1,6 +1,7 @@
 #pragma once
 // PNG (8-bit) and OpenEXR (float) images. Writes are atomic.
 #include <string>
+#include <vector>
 
 #include "evg/core/image.hpp"
 
@@ -14,5 +15,9 @@ ImageF read_image_f32(const std::string& path);
 void write_png(const std::string& path, const ImageU8& image);
 /// Writes an OpenEXR file with float channels (zip-compressed, lossless).
 void write_exr(const std::string& path, const ImageF& image);
+
+/// Writes an animated GIF, one subimage per frame (all the same size, 3 channels), looping.
+void write_gif(const std::string& path, const std::vector<ImageU8>& frames,
+               double frames_per_second);
 
 }  // namespace evg::io
