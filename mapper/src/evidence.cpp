@@ -12,6 +12,40 @@ constexpr double kSigmaReach = 4.0;  // a peak's occupied evidence ends this man
 
 double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
+// The fast kernel's Gaussian and normal CDF: tables over z in [-8, 8], linearly interpolated
+// (error below 1e-5), several times cheaper than std::exp and std::erfc.
+class NormalTables {
+ public:
+  NormalTables() {
+    for (int i = 0; i <= kSize; ++i) {
+      const double z = -kRange + i / kScale;
+      gauss_[i] = std::exp(-0.5 * z * z);
+      cdf_[i] = normal_cdf(z);
+    }
+  }
+  double gauss(double z) const { return lookup(gauss_, z, 0.0, 0.0); }
+  double cdf(double z) const { return lookup(cdf_, z, 0.0, 1.0); }
+
+ private:
+  static constexpr int kSize = 4096;
+  static constexpr double kRange = 8.0;
+  static constexpr double kScale = kSize / (2 * kRange);
+  static double lookup(const double* t, double z, double below, double above) {
+    const double x = (z + kRange) * kScale;
+    if (!(x >= 0)) return below;
+    if (x >= kSize) return above;
+    const int i = int(x);
+    return t[i] + (x - i) * (t[i + 1] - t[i]);
+  }
+  double gauss_[kSize + 1];
+  double cdf_[kSize + 1];
+};
+
+const NormalTables& normal_tables() {
+  static const NormalTables tables;
+  return tables;
+}
+
 double half_width(const SensorModel& m, double cell, double tan_half_angle, double t,
                   double scale) {
   return std::max(m.min_half_width_cells * cell, scale * t * tan_half_angle);
@@ -55,6 +89,7 @@ BackboneTable tabulate(const EvidenceRay& ray, const SensorModel& m, double step
   tab.occupied.assign(n, 0.0f);
   tab.empty.assign(n, 0.0f);
   std::vector<double> empty_start(n + 1, 0.0);  // prefix sums of saturated empty weight
+  const NormalTables& nt = normal_tables();
   for (const RangePeak& p : ray.peaks) {
     const double amp = m.occupied_weight * p.probability *
                        std::pow(m.range_sigma_min_m / p.sigma, m.occupied_sharpness);
@@ -68,8 +103,8 @@ BackboneTable tabulate(const EvidenceRay& ray, const SensorModel& m, double step
     for (int i = i_lo; i < i_hi; ++i) {
       const double t = tab.t0 + i * step;
       const double z = (t - p.range) / p.sigma;
-      if (std::abs(z) <= kSigmaReach) tab.occupied[i] += float(amp * std::exp(-0.5 * z * z));
-      tab.empty[i] += float(m.empty_weight * p.probability * normal_cdf((centre - t) / p.sigma));
+      if (std::abs(z) <= kSigmaReach) tab.occupied[i] += float(amp * nt.gauss(z));
+      tab.empty[i] += float(m.empty_weight * p.probability * nt.cdf((centre - t) / p.sigma));
     }
   }
   double running = 0;
@@ -83,6 +118,59 @@ BackboneTable tabulate(const EvidenceRay& ray, const SensorModel& m, double step
 void emit(std::vector<CellEvidence>& out, std::size_t cell, double value) {
   if (std::abs(value) > 1e-6) out.push_back({std::uint32_t(cell), float(value)});
 }
+
+// Where the cone meets the grid, slice by slice along the ray's major axis `ax`: for each
+// slice (fixed ax index) the rows (cx index) it touches, and in each row the exact interval of
+// cells (bx index) whose centres lie within the cone's lateral reach of the axis.
+struct ConeSlicer {
+  int ax = 0, bx = 1, cx = 2;
+  int slice_lo = 0, slice_hi = -1;
+  double reach2 = 0, side = 0;
+  const EvidenceRay& ray;
+  const GridSpec& spec;
+
+  ConeSlicer(const EvidenceRay& r, const SensorModel& m, const GridSpec& g) : ray(r), spec(g) {
+    const Vec3& o = ray.origin_world;
+    const Vec3& d = ray.direction_world;
+    d.cwiseAbs().maxCoeff(&ax);
+    bx = (ax + 1) % 3;
+    cx = (ax + 2) % 3;
+    const double s = spec.cell_size, reach = lateral_reach(ray, m, s);
+    reach2 = reach * reach;
+    side = reach / std::abs(d[ax]);  // bound of the tilted cross-section within a slice
+    const double a0 = o[ax] + ray.t_begin * d[ax], a1 = o[ax] + ray.t_end * d[ax];
+    slice_lo = std::max(0, int(std::floor((std::min(a0, a1) - reach - spec.origin[ax]) / s)));
+    slice_hi = std::min(spec.dims[ax] - 1,
+                        int(std::floor((std::max(a0, a1) + reach - spec.origin[ax]) / s)));
+  }
+  // Index interval [lo, hi] of cells along `axis` whose centres offset from the ray origin lie
+  // in [x0, x1], clipped to the grid; false if empty.
+  bool cells_between(int axis, double x0, double x1, int& lo, int& hi) const {
+    const double s = spec.cell_size, base = spec.origin[axis] - ray.origin_world[axis];
+    lo = std::max(0, int(std::ceil((x0 - base) / s - 0.5)));
+    hi = std::min(spec.dims[axis] - 1, int(std::floor((x1 - base) / s - 0.5)));
+    return lo <= hi;
+  }
+  // Rows of slice va (offset of the slice's cell centres from the origin along ax).
+  bool row_range(double va, int& lo, int& hi) const {
+    const Vec3& d = ray.direction_world;
+    const double qc = va / d[ax] * d[cx];
+    return cells_between(cx, qc - side, qc + side, lo, hi);
+  }
+  // Cells of a row: rho^2(vb) = |v|^2 - (v.d)^2 <= reach^2 is a quadratic in vb.
+  bool cell_range(double va, double vc, int& lo, int& hi) const {
+    const Vec3& d = ray.direction_world;
+    const double qa = 1.0 - d[bx] * d[bx];
+    const double tr = va * d[ax] + vc * d[cx];  // v.d without the bx term
+    const double qb = -2.0 * tr * d[bx];
+    const double qc = va * va + vc * vc - tr * tr - reach2;
+    if (qa < 1e-12) return false;  // the ray runs along bx: cannot happen, bx is not major
+    const double disc = qb * qb - 4 * qa * qc;
+    if (disc < 0) return false;
+    const double root = std::sqrt(disc);
+    return cells_between(bx, (-qb - root) / (2 * qa), (-qb + root) / (2 * qa), lo, hi);
+  }
+};
 
 }  // namespace
 
@@ -164,40 +252,32 @@ void rasterise_cone_reference(const EvidenceRay& ray, const SensorModel& m, cons
 void rasterise_cone(const EvidenceRay& ray, const SensorModel& m, const GridSpec& spec,
                     std::vector<CellEvidence>& out) {
   if (ray.empty()) return;
-  const double s = spec.cell_size, reach = lateral_reach(ray, m, s);
-  const BackboneTable tab = tabulate(ray, m, 0.25 * std::min(s, m.range_sigma_min_m));
-  const Vec3& o = ray.origin_world;
+  const double s = spec.cell_size;
+  const ConeSlicer slicer(ray, m, spec);
+  // A fifth of the sharpest peak's sigma keeps the interpolation error below 1% of a peak.
+  double sharpest = ray.peaks.front().sigma;
+  for (const RangePeak& p : ray.peaks) sharpest = std::min(sharpest, p.sigma);
+  const BackboneTable tab = tabulate(ray, m, 0.2 * sharpest);
+  const int ax = slicer.ax, bx = slicer.bx, cx = slicer.cx;
+  const std::size_t stride[3] = {1, std::size_t(spec.dims.x()),
+                                 std::size_t(spec.dims.x()) * spec.dims.y()};
   const Vec3& d = ray.direction_world;
-  int ax = 0;
-  d.cwiseAbs().maxCoeff(&ax);
-  const int bx = (ax + 1) % 3, cx = (ax + 2) % 3;
-  const double ta = ray.t_begin, tb = ray.t_end;
-  const double a_lo = std::min(o[ax] + ta * d[ax], o[ax] + tb * d[ax]) - reach;
-  const double a_hi = std::max(o[ax] + ta * d[ax], o[ax] + tb * d[ax]) + reach;
-  const int s_lo = std::max(0, int(std::floor((a_lo - spec.origin[ax]) / s)));
-  const int s_hi = std::min(spec.dims[ax] - 1, int(std::floor((a_hi - spec.origin[ax]) / s)));
-  const double side = reach / std::abs(d[ax]);  // bound of the tilted cross-section in a slice
-  CellIndex c;
-  for (int ia = s_lo; ia <= s_hi; ++ia) {
-    c[ax] = ia;
-    const double ca = spec.origin[ax] + (ia + 0.5) * s;
-    const Vec3 q = o + d * ((ca - o[ax]) / d[ax]);
-    const int b0 = std::max(0, int(std::floor((q[bx] - side - spec.origin[bx]) / s)));
-    const int b1 =
-        std::min(spec.dims[bx] - 1, int(std::floor((q[bx] + side - spec.origin[bx]) / s)));
-    const int c0 = std::max(0, int(std::floor((q[cx] - side - spec.origin[cx]) / s)));
-    const int c1 =
-        std::min(spec.dims[cx] - 1, int(std::floor((q[cx] + side - spec.origin[cx]) / s)));
+  for (int ia = slicer.slice_lo; ia <= slicer.slice_hi; ++ia) {
+    int c0, c1;
+    const double va = spec.origin[ax] + (ia + 0.5) * s - ray.origin_world[ax];
+    if (!slicer.row_range(va, c0, c1)) continue;
     for (int ic = c0; ic <= c1; ++ic) {
-      c[cx] = ic;
+      const double vc = spec.origin[cx] + (ic + 0.5) * s - ray.origin_world[cx];
+      int b0, b1;
+      if (!slicer.cell_range(va, vc, b0, b1)) continue;
+      const std::size_t base = ia * stride[ax] + ic * stride[cx];
       for (int ib = b0; ib <= b1; ++ib) {
-        c[bx] = ib;
-        const Vec3 v = spec.centre(c) - o;
-        const double t = v.dot(d);
-        if (t < ta || t > tb) continue;
-        const double rho = std::sqrt(std::max(0.0, v.squaredNorm() - t * t));
-        if (rho > reach) continue;
-        emit(out, spec.linear(c), cone_value(ray, m, s, t, rho, tab.at(t)));
+        const double vb = spec.origin[bx] + (ib + 0.5) * s - ray.origin_world[bx];
+        const double t = va * d[ax] + vb * d[bx] + vc * d[cx];
+        if (t < ray.t_begin || t > ray.t_end) continue;
+        const double rho2 = va * va + vb * vb + vc * vc - t * t;
+        const double rho = rho2 > 0 ? std::sqrt(rho2) : 0.0;
+        emit(out, base + ib * stride[bx], cone_value(ray, m, s, t, rho, tab.at(t)));
       }
     }
   }
