@@ -11,48 +11,51 @@ namespace evg::sim {
 
 /// The seed's traverse: stops along a line, several compass headings at each.
 struct TraverseParams {
-  Vec3 start{0.3, 1.0, 0.0};       ///< first stop, world [m] (z ignored: rig height below)
-  double direction_rad = 0.0;      ///< direction of travel (yaw) [rad]
+  Vec3 start{0.3, 1.0, 0.0};   ///< first stop, world [m] (z ignored: rig height below)
+  double direction_rad = 0.0;  ///< direction of travel (yaw) [rad]
   int stops = 25;
-  double spacing_m = 0.4;          ///< between stops [m]
-  int headings = 4;                ///< compass headings per stop, evenly spaced from direction
-  double rig_height_m = 0.5;       ///< rig centre above the floor (knee height) [m]
+  double spacing_m = 0.4;     ///< between stops [m]
+  int headings = 4;           ///< compass headings per stop, evenly spaced from direction
+  double rig_height_m = 0.5;  ///< rig centre above the floor (knee height) [m]
+  void validate() const;      ///< throws evg::InputError (file "traverse")
 };
 
 /// Imperfections of the simulated cameras; each switchable, all drawn from the run's seed.
 struct ImperfectionParams {
   bool distortion = true;
-  double k1_max = 0.08;             ///< |k1| drawn up to this
+  double k1_max = 0.08;  ///< |k1| drawn up to this
   bool principal_offset = true;
-  double principal_offset_px = 4.0; ///< max offset of cx, cy [px]
+  double principal_offset_px = 4.0;  ///< max offset of cx, cy [px]
   bool misalignment = true;
   double misalignment_rad = 0.004;  ///< max mount rotation per axis [rad]
   bool gamma = true;
-  double gamma_spread = 0.25;       ///< gamma drawn in [1 - spread, 1 + spread] per channel
+  double gamma_spread = 0.25;  ///< gamma drawn in [1 - spread, 1 + spread] per channel
   bool noise = true;
-  double noise_sigma = 1.5;         ///< sensor noise [grey levels]
+  double noise_sigma = 1.5;  ///< sensor noise [grey levels]
   bool blur = true;
-  double blur_px = 0.6;             ///< max blur sigma, drawn per axis [px]
+  double blur_px = 0.6;                  ///< max blur sigma, drawn per axis [px]
   double calibration_residual_px = 2.0;  ///< max error of the reported calibration [px]
   void disable_all();
+  void validate() const;  ///< throws evg::InputError (file "imperfections")
 };
 
 struct Scene {
   std::string name;
-  std::string path;                 ///< file it came from
+  std::string path;  ///< file it came from
   World world;
   GridSpec grid;
   double floor_z = 0.0;
   EquilateralRigParams rig;
   ProjectorParams projector;
   TraverseParams traverse;
-  std::vector<Pose> overhead;       ///< T_world_rig of each overhead (training) triplet
+  std::vector<Pose> overhead;  ///< T_world_rig of each overhead (training) triplet
   ImperfectionParams imperfections;
 };
 
-/// Parses a scene file. Unknown keys, missing files and bad values throw evg::InputError
-/// naming the file, line and key.
-Scene load_scene(const std::string& path);
+/// Parses a scene file (format: docs/scenes.md). Unknown keys, missing files and bad values
+/// throw evg::InputError naming the file, line and key; an unreadable scene file throws
+/// evg::IoError.
+[[nodiscard]] Scene load_scene(const std::string& path);
 
 /// The small configuration tests use: fewer stops and headings, small images, coarse grid.
 void make_quick(Scene& scene);

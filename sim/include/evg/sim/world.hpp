@@ -1,11 +1,10 @@
 #pragma once
 // The synthetic world as triangles with materials: what the scene parser builds and what the
 // renderer and the truth voxeliser consume. World frame: z up, metres (docs/conventions.md).
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "evg/core/image.hpp"
 #include "evg/core/pose.hpp"
@@ -23,23 +22,28 @@ enum class Pattern {
 };
 
 struct Material {
-  std::string name;                ///< unique; used for per-material scores
+  std::string name;  ///< unique; used for per-material scores
   Pattern pattern = Pattern::kPaint;
-  Vec3 colour{0.7, 0.7, 0.7};      ///< base albedo, linear [0, 1] per channel
-  Vec3 colour2{0.5, 0.5, 0.5};     ///< second colour of the pattern
-  double scale_m = 0.01;           ///< feature size of the pattern [m]
-  double contrast = 1.0;           ///< 0: flat base colour .. 1: full pattern
-  double underside = 1.0;          ///< albedo factor on faces whose normal points down (leaves)
-  int texture = -1;                ///< kImage: index into World::textures
+  Vec3 colour{0.7, 0.7, 0.7};   ///< base albedo, linear [0, 1] per channel
+  Vec3 colour2{0.5, 0.5, 0.5};  ///< second colour of the pattern
+  double scale_m = 0.01;        ///< feature size of the pattern [m]
+  double contrast = 1.0;        ///< 0: flat base colour .. 1: full pattern
+  double underside = 1.0;       ///< albedo factor on faces whose normal points down (leaves)
+  int texture = -1;             ///< kImage: index into World::textures
+  Vec3 grain_axis{0, 0, 1};     ///< kWoodGrain: direction the grain runs (unit)
+
+  /// Throws evg::InputError (file "material", key = the field) for a bad field.
+  void validate() const;
 };
 
 struct Mesh {
   std::string name;
-  int material = 0;                             ///< index into World::materials
-  bool solid = true;                            ///< closed: its interior is occupied in the truth
-  std::vector<Eigen::Vector3f> vertices;        ///< world frame [m]
-  std::vector<Eigen::Vector3i> triangles;       ///< counter-clockwise seen from outside
-  std::vector<Eigen::Vector2f> uvs;             ///< per vertex; empty unless image-textured
+  int material = 0;                        ///< index into World::materials
+  bool solid = true;                       ///< closed: its interior is occupied in the truth
+  std::vector<Eigen::Vector3f> vertices;   ///< world frame [m]
+  std::vector<Eigen::Vector3i> triangles;  ///< counter-clockwise seen from outside
+  std::vector<Eigen::Vector2f> uvs;        ///< per vertex; empty unless image-textured
+                                           ///< (u right, v up from the image's bottom row)
 };
 
 struct Light {
@@ -58,6 +62,8 @@ struct ProjectorParams {
   int pattern_px = 1024;                    ///< pattern resolution across the horizontal field
   double blob_px = 2.0;                     ///< mottle feature size in pattern pixels
   std::uint64_t seed = 7;                   ///< pattern seed
+  /// Throws evg::InputError (file "projector", key = the field) for a bad field.
+  void validate() const;
 };
 
 struct World {
@@ -65,16 +71,19 @@ struct World {
   std::vector<ImageU8> textures;
   std::vector<Mesh> meshes;
   std::vector<Light> lights;
-  double ambient = 0.15;            ///< ambient fraction of albedo (no shadows)
-  Vec3 background{0.0, 0.0, 0.0};   ///< colour of rays that hit nothing
+  double ambient = 0.15;           ///< ambient fraction of albedo (no shadows)
+  Vec3 background{0.0, 0.0, 0.0};  ///< colour of rays that hit nothing
 
-  int material_index(const std::string& name) const;  ///< -1 if absent
-  std::size_t triangle_count() const;
+  [[nodiscard]] int material_index(const std::string& name) const;  ///< -1 if absent
+  [[nodiscard]] std::size_t triangle_count() const;
 };
 
 /// Albedo of a surface point (solid procedural texture, or image by uv). Shared by the
 /// renderer and the truth so that the truth's cell colours are the rendered colours.
-Vec3 surface_albedo(const World& world, const Material& m, const Vec3& p_world,
-                    const Vec3& normal_world, const Eigen::Vector2f& uv);
+/// Pure and thread-safe. `normal_world` is the normal of the face as seen (for thin or
+/// two-sided surfaces pass the one facing the viewer): faces whose normal points down
+/// (z < 0) get `Material::underside`. Image texels are read as linear values / 255.
+[[nodiscard]] Vec3 surface_albedo(const World& world, const Material& m, const Vec3& p_world,
+                                  const Vec3& normal_world, const Eigen::Vector2f& uv);
 
 }  // namespace evg::sim
