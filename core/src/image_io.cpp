@@ -31,6 +31,7 @@ void write_any(const std::string& path, const Image<T>& img, OIIO::TypeDesc type
     if (!out) throw IoError(path, "no image writer for this extension: " + OIIO::geterror());
     OIIO::ImageSpec spec(img.width, img.height, img.channels, type);
     if (compression) spec.attribute("compression", compression);
+    spec.attribute("DateTime", "");  // else OpenEXR files get a timestamp: same image, same bytes
     if (!out->open(tmp, spec) || !out->write_image(type, img.data.data()) || !out->close())
       throw IoError(path, "cannot write image: " + out->geterror());
   });
