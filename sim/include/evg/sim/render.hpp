@@ -54,6 +54,8 @@ class Renderer {
   /// Builds the BVH; the world must outlive this. Throws evg::InputError for a mesh whose
   /// material or vertex indices are out of range, evg::Error if Embree reports an error.
   explicit Renderer(const World& world, const RenderSettings& settings = {});
+  /// A temporary world would dangle: keep the world alive beside the renderer.
+  Renderer(const World&& world, const RenderSettings& settings = {}) = delete;
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
