@@ -48,6 +48,10 @@ std::vector<Observation> observations_of(const ImageU8& image,
   return obs;
 }
 
+bool skipped(const ColourSource& s, const ColourOptions& o) {
+  return !o.include_overhead && s.kind == io::ViewKind::kOverhead;
+}
+
 bool opaque_at(const DenseGrid<float>& g, int i, int j, int k, float thr) {
   const CellIndex c(i, j, k);
   return g.spec().contains(c) && g.at(c) > thr;
@@ -136,6 +140,7 @@ void paint_all(const std::vector<ColourSource>& sources, const ColourOptions& op
     std::vector<std::size_t> hits(n, 0);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t c) {
       const ColourSource& src = sources[first + c];
+      if (skipped(src, options)) return;
       std::vector<std::int32_t> winners(std::size_t(src.image.width) * src.image.height, -1);
       winner_fn(first + c, winners);
       hits[c] = std::size_t(
@@ -144,6 +149,7 @@ void paint_all(const std::vector<ColourSource>& sources, const ColourOptions& op
     });
     for (std::size_t c = 0; c < n; ++c) {
       const ColourSource& src = sources[first + c];
+      if (skipped(src, options)) continue;
       colours.rays += std::size_t((src.image.width + stride - 1) / stride) *
                       std::size_t((src.image.height + stride - 1) / stride);
       colours.rays_hit += hits[c];
