@@ -163,15 +163,18 @@ void Tolerances::set_from_text(const std::string& text) {
   } catch (const std::exception&) {
     throw InputError("--tolerance", 0, key, "'" + number + "' is not a number");
   }
-  if (key == "ratio")
-    ratio = v;
-  else if (key == "distance")
-    distance_m = v;
-  else if (key == "colour")
-    colour = v;
-  else
-    per_metric[key] = v;
-  validate();
+  Tolerances changed = *this;  // a rejected value leaves this unchanged
+  if (key == "ratio") {
+    changed.ratio = v;
+  } else if (key == "distance") {
+    changed.distance_m = v;
+  } else if (key == "colour") {
+    changed.colour = v;
+  } else {
+    changed.per_metric[key] = v;
+  }
+  changed.validate();
+  *this = std::move(changed);
 }
 
 std::vector<MetricComparison> BaselineComparison::with(Change change) const {

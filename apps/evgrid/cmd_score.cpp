@@ -1,0 +1,128 @@
+// evgrid score: judge a map against the truth of its data set (docs/metrics.md).
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "evg/core/error.hpp"
+#include "evg/metrics/baseline.hpp"
+#include "evg/metrics/score_inputs.hpp"
+#include "evg/metrics/score_json.hpp"
+#include "evg/metrics/score_pictures.hpp"
+#include "evg/metrics/score_report.hpp"
+#include "terminal.hpp"
+
+namespace evg::app {
+namespace {
+
+struct ScoreOptions {
+  std::string grid;     ///< evidence grid (.evg)
+  std::string dataset;  ///< data set directory holding truth/
+  std::string json_out, baseline, pictures;
+  std::vector<std::string> bands, tolerances;
+  std::vector<double> slices;  ///< [m above floor]
+  Thresholds thresholds;
+  int picture_scale = 1;
+};
+
+double parse_number(const std::string& text, const std::string& key) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError("--bands", 0, key, "'" + text + "' is not a number");
+}
+
+/// "name:min:max" per band, heights in metres above the floor.
+std::vector<metrics::HeightBand> parse_bands(const std::vector<std::string>& specs) {
+  std::vector<metrics::HeightBand> bands;
+  for (const std::string& s : specs) {
+    const auto a = s.find(':'), b = s.find(':', a == std::string::npos ? a : a + 1);
+    if (a == std::string::npos || b == std::string::npos || s.find(':', b + 1) != std::string::npos)
+      throw InputError("--bands", 0, s, "expected NAME:MIN_M:MAX_M, e.g. knee:0.15:0.8");
+    const std::string name = s.substr(0, a);
+    bands.push_back({name, parse_number(s.substr(a + 1, b - a - 1), name),
+                     parse_number(s.substr(b + 1), name)});
+  }
+  return bands;
+}
+
+void compare_with_baseline(const metrics::GridScore& score, const ScoreOptions& o) {
+  metrics::Tolerances tolerances;
+  for (const std::string& t : o.tolerances) tolerances.set_from_text(t);
+  const auto comparison = metrics::compare_to_baseline(score, o.baseline, tolerances);
+  std::printf("%s", metrics::format_baseline_report(comparison, o.baseline).c_str());
+  if (comparison.regressed()) {
+    std::fprintf(stderr, "evgrid score: REGRESSION: %zu metrics worse than %s\n",
+                 comparison.with(metrics::Change::kWorse).size(), o.baseline.c_str());
+    throw ExitStatus{3};
+  }
+}
+
+/// The grid mode: GRID against DATASET's truth.
+void score_grid(const ScoreOptions& o) {
+  metrics::ScoreParams params;
+  params.thresholds = o.thresholds;
+  if (!o.bands.empty()) params.bands = parse_bands(o.bands);
+  params.validate();
+  metrics::PictureParams pictures;
+  pictures.slice_heights_m = o.slices;
+  pictures.pixels_per_cell = o.picture_scale;
+  pictures.validate();
+  const ProgressFn progress = progress_printer();
+  const metrics::ScoreInputs inputs =
+      metrics::load_score_inputs(o.grid, o.dataset, params.thresholds, progress);
+  const metrics::GridScore score = metrics::score(inputs, params, progress);
+  std::printf("%s", metrics::format_score_table(score).c_str());
+  if (!o.json_out.empty()) {
+    metrics::write_score_json(o.json_out, score);
+    std::printf("\nwrote %s\n", o.json_out.c_str());
+  }
+  if (!o.pictures.empty()) {
+    const auto written = metrics::write_score_pictures(o.pictures, inputs.classes, inputs.truth,
+                                                       inputs.floor_z, pictures);
+    std::printf("wrote %zu files into %s (colour key in key.txt)\n", written.size(),
+                o.pictures.c_str());
+  }
+  if (!o.baseline.empty()) compare_with_baseline(score, o);
+}
+
+void run(const ScoreOptions& o) {
+  // Stereo range scoring (--ranges RANGES) joins here as its own mode beside score_grid().
+  if (o.grid.empty()) throw InputError("score", 0, "GRID", "give the evidence grid to score");
+  score_grid(o);
+}
+
+void setup(CLI::App& sub) {
+  auto o = std::make_shared<ScoreOptions>();
+  sub.add_option("GRID", o->grid,
+                 "evidence grid (.evg); a GRID.colour.evc beside it is scored too");
+  sub.add_option("--truth", o->dataset, "data set directory with the truth")->required();
+  sub.add_option("--json", o->json_out, "write the scores as JSON here");
+  sub.add_option("--baseline", o->baseline, "compare with an earlier --json; exit 3 if worse");
+  sub.add_option("--tolerance", o->tolerances,
+                 "KEY=VALUE: ratio, distance [m], colour [grey levels] or a metric name")
+      ->delimiter(',');
+  sub.add_option("--occupied-threshold", o->thresholds.occupied, "log-odds above: occupied")
+      ->capture_default_str();
+  sub.add_option("--empty-threshold", o->thresholds.empty, "log-odds below: empty")
+      ->capture_default_str();
+  sub.add_option("--bands", o->bands,
+                 "NAME:MIN_M:MAX_M,... heights above the floor "
+                 "(default mouse:0:0.15,knee:0.15:0.8,eye:0.8:2.0)")
+      ->delimiter(',');
+  sub.add_option("--pictures", o->pictures, "write plan.png and slices into this directory");
+  sub.add_option("--slices", o->slices, "slice heights above the floor [m], e.g. 0.1,0.5,1.2")
+      ->delimiter(',');
+  sub.add_option("--picture-scale", o->picture_scale, "pixels per cell in pictures")
+      ->capture_default_str();
+  sub.callback([o] { run(*o); });
+}
+
+const RegisterCommand kRegister{
+    {"score", "score an evidence grid against the truth (and a baseline)", setup}};
+
+}  // namespace
+}  // namespace evg::app
