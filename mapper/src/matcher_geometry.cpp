@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include "evg/core/error.hpp"
 #include "evg/mapper/matcher.hpp"
@@ -134,16 +135,17 @@ std::vector<float> range_hypotheses(const MatchView& view, const MatchSetup& set
   double r = p.min_range_m;
   while (r <= p.max_range_m && int(ranges.size()) < kMaxHypotheses) {
     bool visible = true;
-    double rate = 0.0;  // fastest pixel motion over the other cameras [px/m]
+    double step = std::numeric_limits<double>::infinity();  // fastest other camera
     for (const Track& t : tracks) {
       Eigen::Vector2i centre;
       const MatchImage& img = view.images[t.slot];
-      visible = visible && t.depth(r) > 1e-6 &&
+      const bool in_front = t.depth(r) > 1e-6;
+      visible = visible && in_front &&
                 track_centre(t.pixel(r), img.width, img.height, setup.margin_px(), &centre);
-      if (t.depth(r) > 1e-6) rate = std::max(rate, t.rate(r));
+      if (in_front) step = std::min(step, t.range_step(r, p.step_px));
     }
     if (visible) ranges.push_back(float(r));
-    r += std::max(p.voxel_m, rate > 0 ? p.step_px / rate : p.voxel_m);
+    r += std::isfinite(step) ? std::max(p.voxel_m, step) : p.max_range_m;
   }
   return ranges;
 }

@@ -3,6 +3,7 @@
 // track e + r v in every other camera.
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "evg/mapper/matcher.hpp"
@@ -18,6 +19,14 @@ struct Track {
   [[nodiscard]] Vec2 pixel(double r) const {
     const double w = depth(r);
     return Vec2((e.x() + r * v.x()) / w, (e.y() + r * v.y()) / w);
+  }
+  /// Range increment from r that moves the pixel by exactly step_px (+inf if it never does).
+  [[nodiscard]] double range_step(double r, double step_px) const {
+    const double w = depth(r);
+    const double g = Vec2(v.x() * e.z() - e.x() * v.z(), v.y() * e.z() - e.y() * v.z()).norm();
+    // |p(r + d) - p(r)| = g d / (w (w + v_z d)) = step_px, solved for d.
+    const double denom = g - step_px * w * v.z();
+    return denom > 0 ? step_px * w * w / denom : std::numeric_limits<double>::infinity();
   }
   /// |d pixel / d r| at range r [px/m].
   [[nodiscard]] double rate(double r) const {

@@ -1,0 +1,136 @@
+// The fast matcher (SIMD windows, cost cache, TBB) against the plain double-precision loops.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "evg/core/error.hpp"
+#include "evg/mapper/matcher_kernel.hpp"
+#include "evg/mapper/matcher_tracks.hpp"
+#include "evg/mapper/stereo.hpp"
+#include "evg/mapper/stereo_synthetic.hpp"
+
+namespace evg::mapper {
+namespace {
+
+Rig small_rig() {
+  EquilateralRigParams p;
+  p.width = 240;
+  p.height = 180;
+  Rig rig = make_equilateral_rig(p);
+  rig.cameras[1].model.k1 = -0.05;  // distortion exercises the remap
+  return rig;
+}
+
+void expect_same_curves(const StereoParams& params, const SyntheticShot& shot, const Rig& rig) {
+  const StereoRanger ranger(rig, params);
+  const MatchView view = ranger.prepare(shot.images, Pose::Identity());
+  auto points = pick_interest_points(view.images, ranger.sectors(), params,
+                                     ranger.setup().window.radius + 1);
+  ASSERT_GE(points.size(), 20u);
+  points.resize(20);
+  const auto fast = match_features(view, ranger.setup(), points);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const RangedFeature ref = match_feature_reference(view, ranger.setup(), points[i]);
+    ASSERT_EQ(fast[i].ranges, ref.ranges);
+    ASSERT_EQ(fast[i].costs.size(), ref.costs.size());
+    for (std::size_t h = 0; h < ref.costs.size(); ++h)
+      ASSERT_NEAR(fast[i].costs[h], ref.costs[h], 1e-3 * (1.0 + std::abs(ref.costs[h])))
+          << "feature " << i << " hypothesis " << h;
+    const float best_ref = ref.costs[ref.best];
+    EXPECT_NEAR(fast[i].costs[fast[i].best], best_ref, 1e-3 * (1.0 + best_ref));
+  }
+}
+
+class FastVsReference : public ::testing::Test {
+ protected:
+  Rig rig = small_rig();
+  SyntheticShot shot = render_synthetic(SyntheticScene::corridor(-0.5, 3.0, 1.0), rig,
+                                        Pose::Identity(),
+                                        {{0, {0, 0}}, {9, {0.4, 0}}, {-25, {0, 0.6}}});
+  StereoParams base() const {
+    StereoParams p;
+    p.max_features = 200;
+    return p;
+  }
+};
+
+TEST_F(FastVsReference, DefaultParameters) { expect_same_curves(base(), shot, rig); }
+
+TEST_F(FastVsReference, Ablations) {
+  StereoParams p = base();
+  p.mean_clip = 0;
+  expect_same_curves(p, shot, rig);
+  p = base();
+  p.round_window = false;
+  expect_same_curves(p, shot, rig);
+  p = base();
+  p.colour = false;
+  expect_same_curves(p, shot, rig);
+  p = base();
+  p.fine_radius_px = 0;
+  expect_same_curves(p, shot, rig);
+  p = base();
+  p.cameras = {1, 2};
+  expect_same_curves(p, shot, rig);
+}
+
+TEST(WindowKernel, VectorisedEqualsPortable) {
+  std::vector<float> image(4 * 40 * 40), patch;
+  for (std::size_t i = 0; i < image.size(); ++i) image[i] = float((i * 7919) % 256);
+  const std::vector<WindowSpan> spans = {{-4 * 40 * 4 - 8, 20}, {0, 36}, {40 * 4 - 12, 28}};
+  for (const auto& s : spans)
+    for (int k = 0; k < s.floats; ++k) patch.push_back(float((k * 31) % 200));
+  const float* centre = image.data() + 4 * (20 * 40 + 20);
+  const float fast = window_ssd(patch.data(), centre, spans.data(), int(spans.size()));
+  const float plain = window_ssd_portable(patch.data(), centre, spans.data(), int(spans.size()));
+  double exact = 0;
+  const float* a = patch.data();
+  for (const auto& s : spans)
+    for (int k = 0; k < s.floats; ++k, ++a) exact += std::pow(*a - centre[s.offset + k], 2);
+  EXPECT_NEAR(fast, exact, 1e-5 * exact);
+  EXPECT_NEAR(plain, exact, 1e-5 * exact);
+}
+
+TEST(MatchWindow, RoundAndSquareAreas) {
+  const MatchWindow round = MatchWindow::make(65, true);
+  EXPECT_EQ(round.area, 69);  // the discs nearest 65 px hold 61 and 69; ties go larger
+  EXPECT_EQ(round.radius, 4);
+  for (std::size_t i = 0; i < round.runs.size(); ++i) {
+    const auto& r = round.runs[i];
+    EXPECT_EQ(r.dx0, -(r.length / 2));                                        // symmetric rows
+    EXPECT_EQ(r.length, round.runs[round.runs.size() - 1 - i].length);        // and columns
+  }
+  const MatchWindow square = MatchWindow::make(65, false);
+  EXPECT_EQ(square.area, 64);
+  EXPECT_THROW((void)MatchWindow::make(0, true), InputError);
+}
+
+TEST(RangeHypotheses, PixelStepsFarAndVoxelStepsNear) {
+  const Rig rig = small_rig();
+  const auto shot = render_synthetic(SyntheticScene::wall(2.0), rig, Pose::Identity());
+  StereoParams p;
+  const StereoRanger ranger(rig, p);
+  const MatchView view = ranger.prepare(shot.images, Pose::Identity());
+  const Vec3 dir = feature_direction(view, 2, 120, 150);
+  const auto ranges = range_hypotheses(view, ranger.setup(), 2, dir);
+  ASSERT_GT(ranges.size(), 20u);
+  const auto tracks = feature_tracks(view, 2, dir);
+  int pixel_steps = 0, voxel_steps = 0;
+  for (std::size_t h = 1; h < ranges.size(); ++h) {
+    const double step = ranges[h] - ranges[h - 1];
+    double moved = 0;
+    for (const Track& t : tracks) moved = std::max(moved, (t.pixel(ranges[h]) - t.pixel(ranges[h - 1])).norm());
+    if (std::abs(step - p.voxel_m) < 1e-4) {
+      ++voxel_steps;
+      EXPECT_GE(moved, 0.95 * p.step_px);  // near: a voxel moves more than a pixel
+    } else {
+      ++pixel_steps;
+      EXPECT_NEAR(moved, p.step_px, 0.01) << "at " << ranges[h] << " m";
+    }
+  }
+  EXPECT_GT(pixel_steps, 10);
+  EXPECT_GT(voxel_steps, 5);
+}
+
+}  // namespace
+}  // namespace evg::mapper

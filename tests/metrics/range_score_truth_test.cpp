@@ -1,0 +1,112 @@
+// Range scoring on a tiny data set whose truth is known by construction: a wall 2 m away,
+// carpet on the left half of the image, walls on the right.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "evg/core/error.hpp"
+#include "evg/io/dataset.hpp"
+#include "evg/io/image_io.hpp"
+#include "evg/metrics/range_score.hpp"
+#include "evg/test/temp_dir.hpp"
+
+namespace evg::metrics {
+namespace {
+
+constexpr double kZ = 2.0;
+
+// Writes the data set and returns its rig.
+Rig write_tiny_dataset(const std::string& dir) {
+  EquilateralRigParams rp;
+  rp.width = 64;
+  rp.height = 48;
+  io::Dataset ds;
+  ds.name = "tiny";
+  ds.rig = make_equilateral_rig(rp);
+  io::ViewRecord v;
+  v.id = "v000";
+  for (int c = 0; c < 3; ++c) v.textured.push_back("t" + std::to_string(c) + ".png");
+  ds.views.push_back(v);
+  std::filesystem::create_directories(dir + "/truth");
+  io::write_dataset(dir, ds);
+  io::DatasetTruth truth;
+  truth.rig = ds.rig;
+  truth.cameras.resize(3);
+  truth.material_names = {"carpet", "walls"};
+  io::TruthView tv;
+  tv.id = "v000";
+  for (int c = 0; c < 3; ++c) {
+    ImageF depth(64, 48, 1, float(kZ));
+    ImageU8 material(64, 48, 1, 0);
+    for (int y = 0; y < 48; ++y)
+      for (int x = 32; x < 64; ++x) material.at(x, y) = 1;
+    depth.at(5, 5) = 0.0f;  // a pixel that saw nothing
+    tv.depth.push_back("truth/d" + std::to_string(c) + ".exr");
+    tv.material.push_back("truth/m" + std::to_string(c) + ".png");
+    io::write_exr(dir + "/" + tv.depth.back(), depth);
+    io::write_png(dir + "/" + tv.material.back(), material);
+  }
+  truth.views.push_back(tv);
+  io::write_truth(dir, truth);
+  return ds.rig;
+}
+
+// A feature at pixel (x, y) of camera 0 whose best z-depth is kZ + dz.
+mapper::RangedFeature feature(const Rig& rig, int x, int y, double dz) {
+  const CameraModel& m = rig.cameras[0].model;
+  mapper::RangedFeature f;
+  f.camera = 0;
+  f.pixel = Vec2(x, y);
+  const Vec3 d = Vec3((x - m.cx) / m.fx, (y - m.cy) / m.fy, 1).normalized();
+  f.ranges = {0.5f, float((kZ + dz) / d.z()), 9.0f};
+  f.costs = {50, 1, 60};
+  f.best = 1;
+  return f;
+}
+
+TEST(RangeScore, CorrectWithinOnePixelOfDisparityByMaterial) {
+  test::TempDir dir;
+  const Rig rig = write_tiny_dataset(dir.path());
+  const double tol = kZ * kZ / (rig.cameras[0].model.fx * 0.12);  // equilateral: b = 0.12 m
+  mapper::RangesFile file;
+  mapper::ViewRanges view;
+  view.view_id = "v000";
+  view.features = {feature(rig, 10, 20, 0.5 * tol),  feature(rig, 12, 20, -0.9 * tol),
+                   feature(rig, 14, 20, 1.5 * tol),  feature(rig, 40, 20, 0.1 * tol),
+                   feature(rig, 44, 20, -3.0 * tol), feature(rig, 5, 5, 0.0)};
+  view.features.push_back(feature(rig, 50, 30, 0.0));
+  view.features.back().best = -1;  // no range: counted, and wrong
+  file.views.push_back(view);
+  const RangeScore s = score_ranges(file, dir.path(), RangeScoreParams{});
+  EXPECT_EQ(s.no_truth, 1u);
+  EXPECT_EQ(s.overall.features, 6u);
+  EXPECT_EQ(s.overall.correct, 3u);
+  EXPECT_EQ(s.overall.unranged, 1u);
+  EXPECT_DOUBLE_EQ(s.by_material.at("carpet").correct_fraction(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(s.by_material.at("walls").correct_fraction(), 1.0 / 3.0);
+  // Errors of the five ranged features in pixels of disparity: 0.1 0.5 0.9 1.5 3.0.
+  EXPECT_NEAR(s.overall.error_px_percentiles[0], 0.9, 1e-3);
+  EXPECT_NEAR(s.overall.error_m_percentiles[0], 0.9 * tol, 1e-4);
+  // A looser tolerance accepts the 1.5 px one too.
+  RangeScoreParams loose;
+  loose.tolerance_px = 2.0;
+  EXPECT_EQ(score_ranges(file, dir.path(), loose).overall.correct, 4u);
+  const std::string json = range_score_to_json(s);
+  EXPECT_NE(json.find("\"correct_fraction\""), std::string::npos);
+  EXPECT_NE(json.find("\"by_material\""), std::string::npos);
+}
+
+TEST(RangeScore, UnknownViewAndBadParametersAreErrors) {
+  test::TempDir dir;
+  (void)write_tiny_dataset(dir.path());
+  mapper::RangesFile file;
+  file.views.push_back({"v999", {}});
+  EXPECT_THROW((void)score_ranges(file, dir.path(), RangeScoreParams{}), InputError);
+  RangeScoreParams bad;
+  bad.tolerance_px = 0;
+  EXPECT_THROW(bad.validate(), InputError);
+}
+
+}  // namespace
+}  // namespace evg::metrics
