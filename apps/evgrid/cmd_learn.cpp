@@ -1,0 +1,158 @@
+// evgrid learn: tune the sensor model by colour variance (Two Thresholds), resumably.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include "command.hpp"
+#include "evg/core/error.hpp"
+#include "evg/io/image_io.hpp"
+#include "evg/mapper/learn.hpp"
+#include "evg/mapper/ranges_io.hpp"
+#include "evg/mapper/stereo.hpp"
+#include "terminal.hpp"
+
+namespace evg::app {
+namespace {
+
+struct LearnArgs {
+  std::string dataset_dir, out, views, start_model, checkpoint, ranges, curve, params;
+  std::string algorithm = "bobyqa";
+  int max_evals = 80, stride = 2;
+  double unknown_penalty = 200.0, miss_penalty = 200.0;
+  bool resume = false, no_overhead = false, no_prior_probe = false;
+};
+
+std::string beside(const std::string& model_path, const std::string& suffix) {
+  std::filesystem::path p(model_path);
+  return (p.parent_path() / (p.stem().string() + suffix)).string();
+}
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+/// Stereo ranges of the learning views: read from the cache when resuming, else computed
+/// and cached (they do not depend on the sensor model).
+std::vector<mapper::ViewRanges> learning_ranges(const io::Dataset& ds,
+                                                const std::vector<std::size_t>& views,
+                                                const std::string& cache, bool resume) {
+  if (resume && std::filesystem::exists(cache)) {
+    mapper::RangesFile f = mapper::read_ranges(cache);
+    bool same = f.views.size() == views.size();
+    for (std::size_t i = 0; same && i < views.size(); ++i)
+      same = f.views[i].view_id == ds.views[views[i]].id;
+    if (same) {
+      std::fprintf(stderr, "ranges from %s\n", cache.c_str());
+      return std::move(f.views);
+    }
+    std::fprintf(stderr, "%s holds other views: ranging again\n", cache.c_str());
+  }
+  const mapper::StereoRanger ranger(ds.rig, mapper::StereoParams{});
+  const ProgressFn progress = progress_printer();
+  mapper::RangesFile f;
+  f.dataset = ds.root;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    f.views.push_back(ranger.range_view(ds, views[i]));
+    progress("stereo", i + 1, views.size());
+  }
+  mapper::write_ranges(cache, f);
+  return mapper::read_ranges(cache).views;  // the quantised ranges, as a resume will see them
+}
+
+mapper::LearnOptions learn_options(const LearnArgs& a) {
+  mapper::LearnOptions o;
+  if (!a.params.empty()) o.parameters = mapper::learned_parameters_by_name(split(a.params));
+  o.max_evals = a.max_evals;
+  o.algorithm = a.algorithm;
+  o.pixel_stride = a.stride;
+  o.unknown_penalty = a.unknown_penalty;
+  o.miss_penalty = a.miss_penalty;
+  o.prior_probe = !a.no_prior_probe;
+  o.validate();
+  return o;
+}
+
+void print_evaluation(const mapper::LearnEvaluation& e, std::size_t i, bool resumed, int max,
+                      double best) {
+  const mapper::Criterion& c = e.criterion;
+  std::fprintf(stderr,
+               "eval %3zu/%d  score %8.2f  best %8.2f  (lean %.1f, fat %.1f grey^2, unknown "
+               "%.1f%%, miss %.1f%%)  %.1f s%s\n",
+               i + 1, max, c.score, best, c.upper_variance, c.lower_variance,
+               100 * c.unknown_fraction, 100 * c.miss_fraction, c.seconds,
+               resumed ? "  [resumed]" : "");
+}
+
+void run_learn(const LearnArgs& a) {
+  const mapper::LearnOptions options = learn_options(a);
+  const io::Dataset ds = io::read_dataset(a.dataset_dir);
+  const std::vector<std::size_t> views =
+      a.views.empty() ? mapper::ground_views(ds) : mapper::parse_view_list(ds, a.views);
+  const mapper::SensorModel start =
+      a.start_model.empty() ? mapper::SensorModel{} : mapper::load_sensor_model(a.start_model);
+  mapper::LearnData data;
+  data.spec = ds.grid;
+  data.rig = ds.rig;
+  data.ranges =
+      learning_ranges(ds, views, a.ranges.empty() ? beside(a.out, ".ranges") : a.ranges, a.resume);
+  mapper::ColourSourceSelection sel;
+  sel.include_overhead = !a.no_overhead;
+  for (std::size_t v : views) sel.view_ids.push_back(ds.views[v].id);
+  data.sources = mapper::load_colour_sources(ds, sel, progress_printer());
+  std::fprintf(stderr, "learning %zu parameters on %zu views (%zu images), %d evaluations\n",
+               options.parameters.size(), views.size(), data.sources.size(), options.max_evals);
+  double best = 0;
+  const auto observer = [&](const mapper::LearnEvaluation& e, std::size_t i, bool resumed) {
+    best = i == 0 ? e.criterion.score : std::min(best, e.criterion.score);
+    print_evaluation(e, i, resumed, options.max_evals, best);
+  };
+  const std::string checkpoint =
+      a.checkpoint.empty() ? beside(a.out, ".checkpoint.json") : a.checkpoint;
+  const mapper::LearnResult r =
+      mapper::learn_sensor_model(data, start, options, checkpoint, a.resume, observer);
+  mapper::save_sensor_model(a.out, r.best);
+  const std::string curve = a.curve.empty() ? beside(a.out, ".curve.png") : a.curve;
+  io::write_png(curve, mapper::plot_learning_curve(r.history));
+  const mapper::Criterion& first = r.history.front().criterion;
+  std::printf("%s after %zu evaluations (%zu resumed)\n", r.stop_reason.c_str(), r.history.size(),
+              r.resumed);
+  std::printf("score %.2f -> %.2f (lean %.2f -> %.2f, fat %.2f -> %.2f grey^2)\n", first.score,
+              r.best_evaluation.criterion.score, first.upper_variance,
+              r.best_evaluation.criterion.upper_variance, first.lower_variance,
+              r.best_evaluation.criterion.lower_variance);
+  for (std::size_t i = 0; i < options.parameters.size(); ++i)
+    std::printf("  %-24s %.4g\n", options.parameters[i].name.c_str(), r.best_evaluation.values[i]);
+  std::printf("wrote %s, %s, %s\n", a.out.c_str(), checkpoint.c_str(), curve.c_str());
+}
+
+void setup(CLI::App& sub) {
+  auto a = std::make_shared<LearnArgs>();
+  sub.add_option("dataset", a->dataset_dir, "data set directory")->required();
+  sub.add_option("--out", a->out, "learned sensor model (JSON)")->required();
+  sub.add_option("--views", a->views, "learning views: indices, ranges a-b or ids");
+  sub.add_option("--max-evals", a->max_evals, "criterion evaluations, resumed ones included");
+  sub.add_flag("--resume", a->resume, "replay the checkpoint and continue");
+  sub.add_option("--start", a->start_model, "start from this model (default: hand-set)");
+  sub.add_option("--params", a->params, "comma-separated parameters to learn");
+  sub.add_option("--algorithm", a->algorithm, "bobyqa, sbplx or neldermead");
+  sub.add_option("--checkpoint", a->checkpoint, "default: OUT's .checkpoint.json");
+  sub.add_option("--ranges", a->ranges, "stereo cache, default: OUT's .ranges");
+  sub.add_option("--curve", a->curve, "learning curve PNG, default: OUT's .curve.png");
+  sub.add_option("--stride", a->stride, "colour from every n-th pixel");
+  sub.add_option("--unknown-penalty", a->unknown_penalty, "grey^2 per fraction unknown");
+  sub.add_option("--miss-penalty", a->miss_penalty, "grey^2 per fraction of rays missing");
+  sub.add_flag("--no-overhead", a->no_overhead, "leave the overhead views out");
+  sub.add_flag("--no-prior-probe", a->no_prior_probe, "map without the Prior Probe");
+  sub.callback([a] { run_learn(*a); });
+}
+
+const RegisterCommand registered{{"learn", "tune the sensor model by colour variance", setup}};
+
+}  // namespace
+}  // namespace evg::app
