@@ -19,11 +19,9 @@ Vec3 blend(const Material& m, double t) {
   return m.colour + (m.contrast * clamp01(t)) * (m.colour2 - m.colour);
 }
 
-/// Carpet: two octaves of millimetre noise, spread out so single tufts stand apart.
-double carpet(const Vec3& p, double scale) {
-  const double n = fractal_noise(p / scale, 2);
-  return 0.5 + 1.8 * (n - 0.5);
-}
+/// Carpet: one octave of millimetre noise, spread out so single tufts stand apart. A finer
+/// octave would fall below the pixel footprint at the rig's ranges: only cost, no texture.
+double carpet(const Vec3& p, double scale) { return 0.5 + 2.0 * (value_noise(p / scale) - 0.5); }
 
 /// Wood: rings around a distant axis parallel to the grain, wobbled by noise that is
 /// stretched along the grain, plus fine fibres; reads as long, slightly wavy streaks.

@@ -6,6 +6,22 @@ namespace evg::sim {
 namespace {
 
 constexpr double kInv53 = 1.0 / 9007199254740992.0;  // 2^-53
+constexpr double kInv32 = 1.0 / 4294967296.0;        // 2^-32
+// Odd multipliers of the lattice coordinates (from the golden ratio and friends).
+constexpr std::uint32_t kX = 0x8da6b343u, kY = 0xd8163841u, kZ = 0xcb1ab31fu;
+
+std::uint32_t fmix32(std::uint32_t h) {
+  h ^= h >> 16;
+  h *= 0x85ebca6bu;
+  h ^= h >> 13;
+  h *= 0xc2b2ae35u;
+  h ^= h >> 16;
+  return h;
+}
+
+std::uint32_t lattice_key(std::int64_t x, std::int64_t y, std::int64_t z) {
+  return std::uint32_t(x) * kX + std::uint32_t(y) * kY + std::uint32_t(z) * kZ;
+}
 
 double quintic(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
 
@@ -21,21 +37,20 @@ std::uint64_t hash64(std::uint64_t x) {
 }
 
 double lattice_hash(std::int64_t x, std::int64_t y, std::int64_t z) {
-  std::uint64_t h = hash64(std::uint64_t(x));
-  h = hash64(h ^ std::uint64_t(y));
-  h = hash64(h ^ std::uint64_t(z));
-  return double(h >> 11) * kInv53;
+  return double(fmix32(lattice_key(x, y, z))) * kInv32;
 }
 
 double value_noise(const Vec3& p) {
   const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());
-  const auto ix = std::int64_t(fx), iy = std::int64_t(fy), iz = std::int64_t(fz);
+  const std::uint32_t key = lattice_key(std::int64_t(fx), std::int64_t(fy), std::int64_t(fz));
   const double tx = quintic(p.x() - fx), ty = quintic(p.y() - fy), tz = quintic(p.z() - fz);
+  // Unsigned arithmetic wraps, so key + kX is the key of (x + 1, y, z), and so on.
+  auto corner = [](std::uint32_t k) { return double(fmix32(k)) * kInv32; };
   double plane[2];
   for (int dz = 0; dz < 2; ++dz) {
-    const double a = lerp(lattice_hash(ix, iy, iz + dz), lattice_hash(ix + 1, iy, iz + dz), tx);
-    const double b =
-        lerp(lattice_hash(ix, iy + 1, iz + dz), lattice_hash(ix + 1, iy + 1, iz + dz), tx);
+    const std::uint32_t k = key + (dz ? kZ : 0u);
+    const double a = lerp(corner(k), corner(k + kX), tx);
+    const double b = lerp(corner(k + kY), corner(k + kX + kY), tx);
     plane[dz] = lerp(a, b, ty);
   }
   return lerp(plane[0], plane[1], tz);

@@ -124,7 +124,9 @@ void parse_plant(const MapReader& r, Context& c, const std::string& name) {
   p.leaf_length_m = r.number("leaf_length_m", p.leaf_length_m);
   p.leaf_width_m = r.number("leaf_width_m", p.leaf_width_m);
   p.leaf_thickness_m = r.number("leaf_thickness_m", p.leaf_thickness_m);
-  p.seed = std::uint64_t(r.integer("seed", int(c.scene.world.meshes.size())));
+  const int seed = r.integer("seed", int(c.scene.world.meshes.size()));
+  if (seed < 0) r.fail("seed", "must be zero or positive");
+  p.seed = std::uint64_t(seed);
   const int pot = material_of(r, c.scene.world, "pot_material");
   const int leaf = material_of(r, c.scene.world, "leaf_material");
   const int stem = r.has("stem_material") ? material_of(r, c.scene.world, "stem_material") : leaf;

@@ -72,7 +72,9 @@ ProjectorParams parse_projector(const MapReader& r, ProjectorParams p) {
   p.intensity = r.number("intensity", p.intensity);
   p.pattern_px = r.integer("pattern_px", p.pattern_px);
   p.blob_px = r.number("blob_px", p.blob_px);
-  p.seed = std::uint64_t(r.integer("seed", int(p.seed)));
+  const int seed = r.integer("seed", int(p.seed));
+  if (seed < 0) r.fail("seed", "must be zero or positive");
+  p.seed = std::uint64_t(seed);
   detail::located(r, [&] { p.validate(); });
   return p;
 }
@@ -155,6 +157,8 @@ Scene load_scene(const std::string& path) {
   if (!(scene.world.ambient >= 0.0 && scene.world.ambient <= 1.0))
     top.fail("ambient", "must be in [0, 1]");
   scene.world.background = top.vec3("background", scene.world.background);
+  if (!(scene.world.background.minCoeff() >= 0.0))
+    top.fail("background", "channels must be zero or positive");
   scene.projector.T_rig_projector = make_pose(Vec3(0.02, 0.0, 0.0), 0.0);
   scene.projector.T_rig_projector.linear() = R_body_optical();
   section(top, "grid", scene.grid, parse_grid);

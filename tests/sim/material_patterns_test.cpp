@@ -73,6 +73,14 @@ TEST(Noise, ValueNoiseIsBoundedDeterministicAndContinuous) {
   EXPECT_NE(value_noise(Vec3(0.5, 0.5, 0.5)), value_noise(Vec3(1.5, 0.5, 0.5)));
 }
 
+TEST(Noise, LatticeHashIsUniform) {
+  int bins[10] = {};
+  for (int x = 0; x < 40; ++x)
+    for (int y = 0; y < 40; ++y)
+      for (int z = 0; z < 10; ++z) ++bins[int(lattice_hash(x, y, z) * 10)];
+  for (int b : bins) EXPECT_NEAR(b, 1600, 160);  // 16000 values, 10 bins: within 4 sigma
+}
+
 TEST(Materials, PaintIsFlat) {
   const World w;
   Material m = make(Pattern::kPaint, 0.01);

@@ -41,6 +41,10 @@ const char* kTetraPly =
     "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n"
     "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
 
+/// The same tetrahedron as glTF 2.0 with its buffer embedded as a data URI (y-up by the spec).
+const char* kTetraGltf =
+    R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],"buffers":[{"byteLength":72,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAACAAEAAAABAAMAAAADAAIAAQACAAMA"}],"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},{"buffer":0,"byteOffset":48,"byteLength":24}],"accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,1]},{"bufferView":1,"componentType":5123,"count":12,"type":"SCALAR"}]})";
+
 Eigen::AlignedBox3d bounds(const Mesh& m) {
   Eigen::AlignedBox3d box;
   for (const auto& v : m.vertices) box.extend(v.cast<double>());
@@ -94,6 +98,20 @@ TEST_F(MeshLoader, PlyTetrahedron) {
   EXPECT_TRUE(m.meshes[0].solid);
   EXPECT_NEAR(signed_volume(m.meshes[0]), 1.0 / 6.0, 1e-6);
   EXPECT_TRUE(m.textures.empty());
+}
+
+TEST_F(MeshLoader, GltfTetrahedronTurnedZUp) {
+  std::ofstream(dir_.file("tetra.gltf")) << kTetraGltf;
+  ModelPlacement place;
+  place.y_up = true;
+  const LoadedModel m = load_model(dir_.file("tetra.gltf"), place);
+  ASSERT_EQ(m.meshes.size(), 1u);
+  EXPECT_EQ(m.meshes[0].triangles.size(), 4u);
+  EXPECT_TRUE(m.meshes[0].solid);
+  EXPECT_NEAR(signed_volume(m.meshes[0]), 1.0 / 6.0, 1e-6);
+  const auto b = bounds(m.meshes[0]);
+  EXPECT_NEAR(b.max().z(), 1.0, 1e-6);  // glTF +y is up
+  EXPECT_NEAR(b.min().y(), -1.0, 1e-6);
 }
 
 TEST_F(MeshLoader, OpenMeshIsNotSolid) {

@@ -10,7 +10,8 @@ namespace evg::sim {
 /// 64-bit integer mix (splitmix64 finaliser): a well-spread hash of `x`.
 [[nodiscard]] std::uint64_t hash64(std::uint64_t x);
 
-/// Hash of an integer lattice point, mapped to [0, 1).
+/// Hash of an integer lattice point, mapped to [0, 1): a 32-bit avalanche mix (MurmurHash3's
+/// finaliser) of a linear combination of the coordinates (wrapping modulo 2^32).
 [[nodiscard]] double lattice_hash(std::int64_t x, std::int64_t y, std::int64_t z);
 
 /// Value noise in [0, 1] at `p` (lattice spacing 1): hashed corner values, quintic blend.
