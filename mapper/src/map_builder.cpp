@@ -4,12 +4,14 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <memory>
 #include <sstream>
 
 #include "evg/core/error.hpp"
 #include "evg/mapper/evidence.hpp"
 #include "evg/mapper/prior_probe.hpp"
 #include "evg/mapper/probability.hpp"
+#include "evg/mapper/stereo.hpp"
 
 namespace evg::mapper {
 namespace {
@@ -104,15 +106,20 @@ DenseGrid<float> build_map(const io::Dataset& dataset, const std::vector<std::si
   dataset.grid.validate();
   model.validate();
   options.validate();
-  if (!options.ranger) throw InputError("map options", 0, "ranger", "no stereo front end given");
   for (std::size_t v : views)
     if (v >= dataset.views.size())
       throw InputError(dataset.path("dataset.json"), 0, "views",
                        "view " + std::to_string(v) + " does not exist");
+  ViewRanger ranger = options.ranger;
+  if (!ranger) {  // the stereo front end, its remap tables built once for the rig
+    options.stereo.validate();
+    auto stereo = std::make_shared<StereoRanger>(dataset.rig, options.stereo);
+    ranger = [stereo](const io::Dataset& d, std::size_t v) { return stereo->range_view(d, v); };
+  }
   DenseGrid<float> grid(dataset.grid, 0.0f);
   MapStats total;
   for (std::size_t n = 0; n < views.size(); ++n) {
-    const ViewRanges ranges = options.ranger(dataset, views[n]);
+    const ViewRanges ranges = ranger(dataset, views[n]);
     total += add_view_evidence(grid, ranges, dataset.rig, model, options);
     if (progress) progress("map views", n + 1, views.size());
   }

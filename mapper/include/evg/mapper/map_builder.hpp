@@ -13,6 +13,7 @@
 #include "evg/io/dataset.hpp"
 #include "evg/mapper/match_curve.hpp"
 #include "evg/mapper/sensor_model.hpp"
+#include "evg/mapper/stereo_params.hpp"
 
 namespace evg::mapper {
 
@@ -22,7 +23,8 @@ using ViewRanger = std::function<ViewRanges(const io::Dataset&, std::size_t view
 struct MapOptions {
   bool prior_probe = false;       ///< probe the grid for each ray's prior (else the default)
   std::size_t batch_rays = 2048;  ///< rays rasterised per batch (bounds the buffer memory)
-  ViewRanger ranger;              ///< empty: the stereo front end with its default parameters
+  ViewRanger ranger;              ///< empty: the stereo front end with `stereo`
+  StereoParams stereo;            ///< parameters of the default front end
   void validate() const;
 };
 

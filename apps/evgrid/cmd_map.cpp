@@ -1,0 +1,78 @@
+// evgrid map: range every ground view of a data set with the stereo front end and accumulate
+// the sensor model's evidence cones into a float log-odds grid of the data set's shape.
+#include <cstdio>
+
+#include "command.hpp"
+#include "evg/core/error.hpp"
+#include "evg/io/grid_io.hpp"
+#include "evg/mapper/map_builder.hpp"
+#include "evg/mapper/sensor_model.hpp"
+#include "terminal.hpp"
+
+namespace evg::app {
+namespace {
+
+struct MapArgs {
+  std::string dataset_dir, out, model_path, views, save_model;
+  std::string prior_probe = "off";
+};
+
+bool on_off(const std::string& value, const std::string& key) {
+  if (value == "on") return true;
+  if (value == "off") return false;
+  throw InputError("", 0, key, "must be 'on' or 'off', got '" + value + "'");
+}
+
+void print_summary(const DenseGrid<float>& grid, const mapper::MapStats& stats) {
+  const Thresholds th;
+  std::size_t occupied = 0, empty = 0;
+  for (float v : grid.values()) {
+    const CellClass c = th.classify(v);
+    occupied += c == CellClass::kOccupied;
+    empty += c == CellClass::kEmpty;
+  }
+  std::printf("views %zu, rays added %zu, skipped %zu, cell updates %zu\n", stats.views,
+              stats.rays_added, stats.rays_skipped, stats.cell_updates);
+  std::printf("cells: %zu occupied (> %.1f), %zu empty (< %.1f), %zu unknown of %zu\n", occupied,
+              th.occupied, empty, th.empty, grid.size() - occupied - empty, grid.size());
+}
+
+void run_map(const MapArgs& a) {
+  const io::Dataset dataset = io::read_dataset(a.dataset_dir);
+  const mapper::SensorModel model =
+      a.model_path.empty() ? mapper::SensorModel() : mapper::load_sensor_model(a.model_path);
+  mapper::MapOptions options;
+  options.prior_probe = on_off(a.prior_probe, "--prior-probe");
+  const std::vector<std::size_t> views =
+      a.views.empty() ? mapper::ground_views(dataset) : mapper::parse_view_list(dataset, a.views);
+  if (views.empty())
+    throw InputError(a.dataset_dir, 0, "views", "the data set has no ground views");
+  std::fprintf(stderr, "mapping %zu views of %s into %dx%dx%d cells, Prior Probe %s\n",
+               views.size(), a.dataset_dir.c_str(), dataset.grid.dims.x(), dataset.grid.dims.y(),
+               dataset.grid.dims.z(), options.prior_probe ? "on" : "off");
+  mapper::MapStats stats;
+  const DenseGrid<float> grid =
+      mapper::build_map(dataset, views, model, options, progress_printer(), &stats);
+  io::write_grid(a.out, grid);
+  if (!a.save_model.empty()) mapper::save_sensor_model(a.save_model, model);
+  print_summary(grid, stats);
+  std::printf("wrote %s\n", a.out.c_str());
+}
+
+const RegisterCommand kMap{
+    {"map", "Build an evidence grid from a data set's ground views", [](CLI::App& sub) {
+       auto a = std::make_shared<MapArgs>();
+       sub.add_option("dataset", a->dataset_dir, "data set directory")->required();
+       sub.add_option("--out", a->out, "grid file to write (.evg)")->required();
+       sub.add_option("--model", a->model_path, "sensor model JSON (default: the hand-set model)");
+       sub.add_option("--views", a->views,
+                      "views to map: indices, ranges a-b or ids "
+                      "(default: all ground views)");
+       sub.add_option("--prior-probe", a->prior_probe, "on|off: the prior from the grid's evidence")
+           ->default_val("off");
+       sub.add_option("--save-model", a->save_model, "also write the sensor model used (JSON)");
+       sub.callback([a] { run_map(*a); });
+     }}};
+
+}  // namespace
+}  // namespace evg::app
