@@ -12,21 +12,38 @@
 namespace evg::sim {
 namespace {
 
-// Blurs along x (step 1 pixel) or y (step one row) with edge clamping.
-void convolve_axis(const ImageF& in, ImageF& out, const std::vector<float>& kernel, bool along_x) {
-  const int r = int(kernel.size() / 2);
-  const int w = in.width, h = in.height, c = in.channels;
-  tbb::parallel_for(0, h, [&](int y) {
-    for (int x = 0; x < w; ++x) {
-      for (int ch = 0; ch < c; ++ch) {
-        float sum = 0.0f;
-        for (int k = -r; k <= r; ++k) {
-          const int xs = along_x ? std::clamp(x + k, 0, w - 1) : x;
-          const int ys = along_x ? y : std::clamp(y + k, 0, h - 1);
-          sum += kernel[std::size_t(k + r)] * in.at(xs, ys, ch);
-        }
-        out.at(x, y, ch) = sum;
-      }
+// Blurs along x with edge clamping: each row is padded with its end samples, then every
+// output sample is a plain dot product (vectorisable, no per-tap bounds checks).
+void convolve_rows(const ImageF& in, ImageF& out, const std::vector<float>& kernel) {
+  const int r = int(kernel.size() / 2), c = in.channels, n = in.width * c;
+  tbb::parallel_for(0, in.height, [&](int y) {
+    std::vector<float> padded(std::size_t(n + 2 * r * c));
+    const float* row = in.row(y);
+    for (int i = 0; i < r * c; ++i) {
+      padded[std::size_t(i)] = row[i % c];
+      padded[std::size_t(n + r * c + i)] = row[n - c + i % c];
+    }
+    std::copy(row, row + n, padded.begin() + r * c);
+    float* dst = out.row(y);
+    for (int i = 0; i < n; ++i) dst[i] = 0.0f;
+    for (int k = 0; k <= 2 * r; ++k) {
+      const float w = kernel[std::size_t(k)];
+      const float* src = padded.data() + k * c;
+      for (int i = 0; i < n; ++i) dst[i] += w * src[i];
+    }
+  });
+}
+
+// Blurs along y: each output row is a weighted sum of whole input rows, clamped at the ends.
+void convolve_columns(const ImageF& in, ImageF& out, const std::vector<float>& kernel) {
+  const int r = int(kernel.size() / 2), n = in.width * in.channels;
+  tbb::parallel_for(0, in.height, [&](int y) {
+    float* dst = out.row(y);
+    for (int i = 0; i < n; ++i) dst[i] = 0.0f;
+    for (int k = -r; k <= r; ++k) {
+      const float w = kernel[std::size_t(k + r)];
+      const float* src = in.row(std::clamp(y + k, 0, in.height - 1));
+      for (int i = 0; i < n; ++i) dst[i] += w * src[i];
     }
   });
 }
@@ -38,13 +55,15 @@ std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Box-Muller: both outputs of one hashed pair of 32-bit uniforms (samples 2k and 2k + 1).
-std::pair<double, double> gaussian_pair(std::uint64_t seed, std::uint64_t pair_index) {
+// Box-Muller: both outputs of one hashed pair of 32-bit uniforms (samples 2k and 2k + 1), in
+// float: noise of a few grey levels needs no more precision, and it is twice as fast.
+std::pair<float, float> gaussian_pair(std::uint64_t seed, std::uint64_t pair_index) {
   const std::uint64_t bits = splitmix64(seed ^ splitmix64(pair_index));
-  const double u1 = (double(bits >> 32) + 0.5) * 0x1.0p-32;
-  const double u2 = (double(bits & 0xFFFFFFFFull) + 0.5) * 0x1.0p-32;
-  const double radius = std::sqrt(-2.0 * std::log(u1));
-  return {radius * std::cos(2.0 * M_PI * u2), radius * std::sin(2.0 * M_PI * u2)};
+  const float u1 = (float(bits >> 40) + 0.5f) * 0x1.0p-24f;  // (0, 1), never 0
+  const float u2 = float((bits >> 8) & 0xFFFFFFu) * 0x1.0p-24f;
+  const float radius = std::sqrt(-2.0f * std::log(u1));
+  const float angle = 6.2831853f * u2;
+  return {radius * std::cos(angle), radius * std::sin(angle)};
 }
 
 }  // namespace
@@ -65,11 +84,11 @@ ImageF gaussian_blur(const ImageF& image, double sigma_x, double sigma_y) {
   if (image.empty()) return result;
   ImageF scratch(image.width, image.height, image.channels);
   if (sigma_x > 0) {
-    convolve_axis(result, scratch, gaussian_kernel(sigma_x), true);
+    convolve_rows(result, scratch, gaussian_kernel(sigma_x));
     std::swap(result, scratch);
   }
   if (sigma_y > 0) {
-    convolve_axis(result, scratch, gaussian_kernel(sigma_y), false);
+    convolve_columns(result, scratch, gaussian_kernel(sigma_y));
     std::swap(result, scratch);
   }
   return result;
@@ -79,10 +98,15 @@ void apply_gamma(ImageF& image, const Vec3& gamma) {
   if (image.channels != 3)
     throw ShapeError("apply_gamma: needs 3 channels, got " + std::to_string(image.channels));
   const bool identity = gamma == Vec3(1, 1, 1);
-  for (std::size_t i = 0; i < image.data.size(); ++i) {
-    const float c = std::clamp(image.data[i], 0.0f, 1.0f);
-    image.data[i] = identity ? c : float(1.0 - std::pow(1.0 - c, gamma[int(i % 3)]));
-  }
+  const float g[3] = {float(gamma[0]), float(gamma[1]), float(gamma[2])};
+  const std::size_t row = std::size_t(image.width) * 3;
+  tbb::parallel_for(0, image.height, [&](int y) {
+    float* v = image.data.data() + std::size_t(y) * row;
+    for (std::size_t i = 0; i < row; ++i) {
+      const float c = std::clamp(v[i], 0.0f, 1.0f);
+      v[i] = identity ? c : 1.0f - std::pow(1.0f - c, g[i % 3]);
+    }
+  });
 }
 
 double gaussian_noise(std::uint64_t seed, std::uint64_t index) {
@@ -93,14 +117,15 @@ double gaussian_noise(std::uint64_t seed, std::uint64_t index) {
 ImageU8 quantize(const ImageF& image, double sigma, std::uint64_t seed) {
   ImageU8 out(image.width, image.height, image.channels);
   const std::size_t row = std::size_t(image.width) * image.channels;
+  const float sigma_f = float(sigma);
   tbb::parallel_for(0, image.height, [&](int y) {
     const std::size_t begin = std::size_t(y) * row, end = begin + row;
-    std::pair<double, double> noise{0, 0};
+    std::pair<float, float> noise{0, 0};
     for (std::size_t i = begin; i < end; ++i) {
       if (sigma > 0 && ((i & 1) == 0 || i == begin)) noise = gaussian_pair(seed, i >> 1);
-      const double n = (i & 1) ? noise.second : noise.first;
-      const double v = 255.0 * image.data[i] + sigma * n;
-      out.data[i] = std::uint8_t(std::clamp(std::lround(v), 0L, 255L));
+      const float n = (i & 1) ? noise.second : noise.first;
+      const float v = 255.0f * image.data[i] + sigma_f * n;
+      out.data[i] = std::uint8_t(std::clamp(v, 0.0f, 255.0f) + 0.5f);  // round to nearest
     }
   });
   return out;

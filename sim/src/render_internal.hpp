@@ -85,7 +85,11 @@ class Shader {
  private:
   [[nodiscard]] Vec3f albedo(const Material& m, const Vec3f& p, const Vec3f& n,
                              const Eigen::Vector2f& uv, const Vec3f& dpdx, const Vec3f& dpdy) const;
+  struct PointLight {
+    Vec3f position, radiant;  ///< radiant = colour * intensity
+  };
   const World& world_;
+  std::vector<PointLight> lights_;  ///< World::lights in float, converted once per render
   RenderSettings settings_;
   const ProjectorPattern* pattern_;
   Eigen::Matrix3f R_projector_world_;

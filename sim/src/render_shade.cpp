@@ -61,6 +61,9 @@ Shader::Shader(const World& world, const RenderSettings& settings, const Project
       projector_intensity_(float(projector_intensity)),
       ambient_(float(world.ambient)),
       background_(world.background.cast<float>()) {
+  for (const Light& light : world.lights)
+    lights_.push_back(
+        {light.position.cast<float>(), (light.colour * light.intensity).cast<float>()});
   if (pattern_) {
     R_projector_world_ = T_world_projector->linear().transpose().cast<float>();
     projector_position_ = T_world_projector->translation().cast<float>();
@@ -103,8 +106,7 @@ SurfacePoint Shader::surface(const Vec3f& origin, const Vec3f& dir, float t, con
 Emission Shader::emission(const SurfacePoint& s, int emitter) const {
   Emission e;
   const bool projector = is_projector(emitter);
-  const Vec3f position =
-      projector ? projector_position_ : world_.lights[std::size_t(emitter)].position.cast<float>();
+  const Vec3f& position = projector ? projector_position_ : lights_[std::size_t(emitter)].position;
   const Vec3f to_emitter = position - s.p_world;
   const float r2 = to_emitter.squaredNorm();
   if (!(r2 > 1e-12f)) return e;
@@ -117,8 +119,7 @@ Emission Shader::emission(const SurfacePoint& s, int emitter) const {
     if (!(pattern > 0)) return e;
     e.irradiance = Vec3f::Constant(projector_intensity_ * pattern * cosine / r2);
   } else {
-    const Light& light = world_.lights[std::size_t(emitter)];
-    e.irradiance = light.colour.cast<float>() * float(light.intensity) * cosine / r2;
+    e.irradiance = lights_[std::size_t(emitter)].radiant * (cosine / r2);
   }
   e.active = true;
   return e;
