@@ -94,21 +94,36 @@ struct Observer {
   std::size_t walk(std::size_t pixel, double z_from, double z_to) {
     std::uint8_t* data = flags.data();
     const GridSpec& spec = flags.spec();
-    const int n = walk_segment(spec, point(pixel, z_from), point(pixel, z_to),
-                               [&](const CellIndex& c, double, double) {
-                                 mark(data + spec.linear(c));
-                                 return true;
-                               });
+    const Vec3 from = point(pixel, z_from), to = point(pixel, z_to);
+    const CellIndex cell = spec.cell_of(from);
+    if (cell == spec.cell_of(to)) {  // most leaf segments: the last cell or two before the hit
+      if (!spec.contains(cell)) return 0;
+      mark(data + spec.linear(cell));
+      return 1;
+    }
+    const int n = truth_detail::walk_segment_linear(
+        spec, from, to, [data](std::size_t index) { mark(data + index); });
     return std::size_t(n);
   }
+  // The reference's walk: evg::walk_segment as it is.
+  std::size_t walk_plain(std::size_t pixel, double z_from, double z_to) {
+    std::uint8_t* data = flags.data();
+    const GridSpec& spec = flags.spec();
+    return std::size_t(walk_segment(spec, point(pixel, z_from), point(pixel, z_to),
+                                    [&](const CellIndex& c, double, double) {
+                                      mark(data + spec.linear(c));
+                                      return true;
+                                    }));
+  }
   // The pixel's own ray from z_from to its end (plus the extension past a hit).
-  std::size_t walk_leaf(std::size_t pixel, double z_from) {
+  std::size_t walk_leaf(std::size_t pixel, double z_from, bool plain = false) {
     double z_to = end_z[pixel];
     if (hit[pixel]) {
       const auto& xy = rays.xy[pixel];
       z_to += extension_m / std::sqrt(1.0 + double(xy.squaredNorm()));
     }
-    return z_to > z_from ? walk(pixel, z_from, z_to) : 0;
+    if (!(z_to > z_from)) return 0;
+    return plain ? walk_plain(pixel, z_from, z_to) : walk(pixel, z_from, z_to);
   }
   void set_ends(const ImageF& depth, const ObservedParams& params);
 };
@@ -260,7 +275,7 @@ ObservedStats mark_observed_reference(DenseGrid<std::uint8_t>& flags, const Came
   auto o = make_observer(flags, *table, T_world_camera, depth, params);
   ObservedStats stats;
   for (std::size_t pixel = 0; pixel < o->end_z.size(); ++pixel) {
-    const std::size_t n = o->walk_leaf(pixel, 0.0);
+    const std::size_t n = o->walk_leaf(pixel, 0.0, true);
     stats.segments += n > 0;
     stats.cell_visits += n;
   }

@@ -1,7 +1,10 @@
 #pragma once
 // Exact ground truth of a world on a grid. The rules are written out in docs/truth.md.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -132,6 +135,73 @@ struct Interior {
 
 /// The run's mesh for cell k of a column, or -1 outside every solid.
 [[nodiscard]] int interior_mesh(const Interior& interior, std::size_t column, int k);
+
+/// evg::walk_segment() with the same arithmetic, so the same cells in the same order, but a
+/// branch-free choice of the next axis and a running linear index: the observed mask's inner
+/// loop, where walk_segment's unpredictable axis branch costs most of the time. Calls
+/// visit(linear_index) for each cell; returns the number of cells.
+template <class Visit>
+int walk_segment_linear(const GridSpec& spec, const Vec3& from, const Vec3& to, Visit&& visit) {
+  const Vec3 d = to - from;
+  const double length = d.norm();
+  if (!(length > 0)) return 0;
+  const Vec3 dir = d / length;
+  double t0 = 0.0, t1 = length;
+  const Vec3 lo = spec.origin, hi = spec.max_corner();
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(dir[a]) < 1e-15) {
+      if (from[a] < lo[a] || from[a] >= hi[a]) return 0;
+      continue;
+    }
+    double ta = (lo[a] - from[a]) / dir[a], tb = (hi[a] - from[a]) / dir[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t0 >= t1) return 0;
+  const double s = spec.cell_size;
+  CellIndex c = spec.cell_of(from + dir * (t0 + 1e-9));
+  for (int a = 0; a < 3; ++a) c[a] = std::clamp(c[a], 0, spec.dims[a] - 1);
+  const std::ptrdiff_t stride[3] = {1, spec.dims.x(),
+                                    std::ptrdiff_t(spec.dims.x()) * spec.dims.y()};
+  int step[3];
+  std::ptrdiff_t jump[3];
+  double t_max[3], t_delta[3];
+  for (int a = 0; a < 3; ++a) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    step[a] = dir[a] > 0 ? 1 : (dir[a] < 0 ? -1 : 0);
+    jump[a] = step[a] * stride[a];
+    t_max[a] = step[a] > 0   ? (spec.origin[a] + (c[a] + 1) * s - from[a]) / dir[a]
+               : step[a] < 0 ? (spec.origin[a] + c[a] * s - from[a]) / dir[a]
+                             : inf;
+    t_delta[a] = step[a] != 0 ? std::abs(s / dir[a]) : inf;
+  }
+  // Everything the loop touches lives in registers: the axis choice is selects, not branches.
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  int cx = c.x(), cy = c.y(), cz = c.z();
+  const unsigned nx = unsigned(spec.dims.x()), ny = unsigned(spec.dims.y()),
+                 nz = unsigned(spec.dims.z());
+  std::ptrdiff_t n = std::ptrdiff_t(spec.linear(c));
+  int visited = 0;
+  while (true) {
+    ++visited;
+    visit(std::size_t(n));
+    const bool x_first = tx < ty;  // walk_segment's order, ties included
+    const double m = x_first ? tx : ty;
+    const bool z_next = !(m < tz);
+    if ((z_next ? tz : m) >= t1) break;
+    const bool ax = !z_next && x_first, ay = !z_next && !x_first;
+    cx += ax ? step[0] : 0;
+    cy += ay ? step[1] : 0;
+    cz += z_next ? step[2] : 0;
+    if ((unsigned(cx) >= nx) | (unsigned(cy) >= ny) | (unsigned(cz) >= nz)) break;
+    n += ax ? jump[0] : (ay ? jump[1] : jump[2]);
+    tx += ax ? t_delta[0] : 0.0;
+    ty += ay ? t_delta[1] : 0.0;
+    tz += z_next ? t_delta[2] : 0.0;
+  }
+  return visited;
+}
 
 }  // namespace truth_detail
 }  // namespace evg::sim
