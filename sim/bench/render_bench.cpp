@@ -1,6 +1,8 @@
 // Renderer throughput on the default hallway (scenes/hallway.scene), one 640 x 480 camera of
 // the first traverse view: Embree's bare primary-ray packets (intersect only) side by side with
 // the full shaded render (textured + plain + depth + material ids) and its variants.
+// Each reports wall time and the CPU time of all threads: on a shared, loaded machine the
+// CPU-time ratios are the stable figures.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
@@ -124,7 +126,10 @@ void BM_EmbreeBarePrimaryPackets(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(bare.trace(m, s.T_world_camera, rays));
   state.SetItemsProcessed(state.iterations() * m.width * m.height);
 }
-BENCHMARK(BM_EmbreeBarePrimaryPackets)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EmbreeBarePrimaryPackets)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // Full shaded linear set: textured + plain + depth + material, from one primary trace.
 void BM_RenderShaded(benchmark::State& state) {
@@ -146,6 +151,7 @@ BENCHMARK(BM_RenderShaded)
     ->Args({1, 1})
     ->Args({4, 0})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 // What simulate calls: the shaded set plus blur, gamma, noise and 8-bit quantisation of both.
@@ -163,7 +169,10 @@ void BM_RenderWithCameraResponse(benchmark::State& state) {
     benchmark::DoNotOptimize(renderer.render(camera, s.T_world_projector, s.scene.projector));
   state.SetItemsProcessed(state.iterations() * camera.model.width * camera.model.height);
 }
-BENCHMARK(BM_RenderWithCameraResponse)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderWithCameraResponse)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // The single-threaded single-ray reference the tests compare against.
 void BM_RenderReference(benchmark::State& state) {
@@ -175,6 +184,9 @@ void BM_RenderReference(benchmark::State& state) {
         m, s.T_world_camera, s.T_world_projector, s.scene.projector));
   state.SetItemsProcessed(state.iterations() * m.width * m.height);
 }
-BENCHMARK(BM_RenderReference)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderReference)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
