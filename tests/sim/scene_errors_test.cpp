@@ -82,6 +82,8 @@ TEST_F(SceneErrors, BadValues) {
   expect_error(replace(kBase, "[[0, 0], [4, 0]]", "[[0, 0], [0, 0]]"), {8, "objects[1].points"});
   expect_error(kBase + "grid: {dims: [10, 10, 2.5]}\n", {9, "grid.dims"});
   expect_error(kBase + "grid: {cell_size_m: 0}\n", {9, "grid.cell_size_m"});
+  expect_error(kBase + "grid:\n  dims: [5000, 10, 10]\n", {10, "grid.dims"});  // validate()
+  expect_error(kBase + "projector: {hfov_deg: 200}\n", {9, "projector.hfov_deg"});
   expect_error(kBase + "ambient: 3\n", {9, "ambient"});
 }
 

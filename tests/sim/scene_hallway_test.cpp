@@ -3,6 +3,7 @@
 
 #include "evg/sim/scene.hpp"
 #include "evg/sim/scene_solids.hpp"
+#include "evg/sim/truth.hpp"
 
 namespace evg::sim {
 namespace {
@@ -96,6 +97,29 @@ TEST_F(Hallway, TraverseAndOverheadsStayInsideTheGrid) {
     EXPECT_TRUE(s.grid.contains(s.grid.cell_of(T.translation())));
     EXPECT_LT((T.linear() * Vec3::UnitX()).z(), -0.3);  // looking down
   }
+}
+
+TEST_F(Hallway, QuickTruthHasTheRightCellsOccupied) {
+  Scene s = load_scene(kHallway);
+  make_quick(s);
+  const TruthGrid truth = voxelize(s.world, s.grid);
+  auto occupied = [&](double x, double y, double z) {
+    const CellIndex c = s.grid.cell_of(Vec3(x, y, z));
+    EXPECT_TRUE(s.grid.contains(c));
+    return (truth.flags.at(c) & kTruthOccupied) != 0;
+  };
+  EXPECT_TRUE(occupied(5.0, 1.5, -0.02));  // carpet slab
+  EXPECT_TRUE(occupied(0.05, 1.5, 1.0));   // near end wall
+  EXPECT_TRUE(occupied(6.3, 6.05, 1.0));   // side room's back wall
+  EXPECT_TRUE(occupied(6.3, 4.2, 1.0));    // pillar
+  EXPECT_FALSE(occupied(2.0, 1.5, 0.5));   // the traverse at knee height
+  EXPECT_FALSE(occupied(6.3, 3.4, 1.0));   // inside the side room
+  EXPECT_FALSE(occupied(5.0, 8.0, 1.0));   // outside the building
+  // The whole slab layer under the building is occupied.
+  int slab = 0, cells = 0;
+  for (double x = 0.1; x < 10.2; x += 0.08)
+    for (double y = 0.5; y < 6.0; y += 0.08) ++cells, slab += occupied(x, y, -0.02);
+  EXPECT_EQ(slab, cells);
 }
 
 TEST_F(Hallway, QuickIsSmall) {

@@ -146,6 +146,19 @@ TEST(SceneParser, TexturesResolveAgainstTheSceneDirectory) {
   EXPECT_EQ(s.world.materials[0].texture, 0);
 }
 
+TEST(SceneParser, TheExampleInTheDocsLoads) {
+  std::ifstream in(std::string(EVG_SOURCE_DIR) + "/docs/scenes.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto begin = doc.find("```yaml\n");
+  ASSERT_NE(begin, std::string::npos);
+  const auto end = doc.find("```", begin + 8);
+  test::TempDir dir;
+  const Scene s = load_scene(write(dir.file("room.scene"), doc.substr(begin + 8, end - begin - 8)));
+  EXPECT_EQ(s.name, "room");
+  EXPECT_EQ(s.world.meshes.size(), 6u);  // floor, 4 wall segments, door
+  EXPECT_EQ(s.traverse.stops, 8);
+}
+
 TEST(SceneParser, PatternDefaultsLookRight) {
   test::TempDir dir;
   const Scene s = load_scene(
