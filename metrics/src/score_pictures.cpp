@@ -96,16 +96,18 @@ ImageU8 plan_picture(const DenseGrid<std::uint8_t>& classes, const DenseGrid<std
   require_same_shape(classes, truth);
   const GridSpec& s = classes.spec();
   const int nx = s.dims.x(), ny = s.dims.y();
-  const int k0 = std::max(0, layer_of(s, floor_z, params.plan_min_height_m));
-  const int k1 = std::min(s.dims.z(), layer_of(s, floor_z, params.plan_max_height_m) + 1);
   std::vector<CellVerdict> worst(std::size_t(nx) * ny, CellVerdict::kUnobserved);
-  for (int k = k0; k < k1; ++k)
+  for (int k = 0; k < s.dims.z(); ++k) {
+    // Layers by their centre's height, as the height bands count them.
+    const double h = s.origin.z() + (k + 0.5) * s.cell_size - floor_z;
+    if (h < params.plan_min_height_m || h >= params.plan_max_height_m) continue;
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t n = s.linear(CellIndex(i, j, k));
         CellVerdict& w = worst[std::size_t(i) + std::size_t(nx) * j];
         w = std::min(w, verdict_of(classes[n], truth[n]));
       }
+  }
   return paint(worst, nx, ny, params.pixels_per_cell);
 }
 

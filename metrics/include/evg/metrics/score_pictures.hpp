@@ -36,8 +36,8 @@ struct PictureParams {
   void validate() const;                ///< throws InputError
 };
 
-/// Plan view (x right, y up): each pixel the most severe verdict of its column between the
-/// plan heights.
+/// Plan view (x right, y up): each pixel the most severe verdict of its column, over the
+/// layers whose centre lies between the plan heights.
 [[nodiscard]] ImageU8 plan_picture(const DenseGrid<std::uint8_t>& classes,
                                    const DenseGrid<std::uint8_t>& truth, double floor_z,
                                    const PictureParams& params);
