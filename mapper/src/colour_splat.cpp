@@ -84,9 +84,12 @@ void splat_image(const std::vector<Eigen::Vector3f>& corners, float cell_size,
     if (!footprint(cam, p_camera, radius, stride, rect)) continue;
     const Eigen::Array3f lo = (corners[i] - cam.origin_world).array();
     const Eigen::Array3f hi = lo + cell_size;
+    // No ray can enter the cell nearer than this: pixels already won nearer skip the slab test.
+    const float nearest = (lo + 0.5f * cell_size).matrix().norm() - radius;
     for (int py = rect[2]; py <= rect[3]; py += stride) {
       for (int px = rect[0]; px <= rect[1]; px += stride) {
         const std::size_t idx = std::size_t(py) * cam.width + px;
+        if (depth[idx] <= nearest) continue;
         const Eigen::Array3f& inv = cam.inv_dir_world[idx];
         const Eigen::Array3f ta = lo * inv, tb = hi * inv;
         const float t_enter = std::max(ta.min(tb).maxCoeff(), 0.0f);
