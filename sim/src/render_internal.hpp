@@ -102,4 +102,35 @@ class Shader {
 /// Shadow-ray end short of the emitter, and the push off the surface [m].
 inline constexpr float kShadowOffset = 2e-4f;
 
+/// A camera's pose for one render, in float.
+struct Frame {
+  Eigen::Matrix3f R_world_camera;
+  Vec3f origin;
+  int width = 0, height = 0;
+};
+
+using DirectionTable = std::vector<Vec3f>;  ///< unit rays in the optical frame, row-major
+
+inline constexpr int kTilePx = 16;  ///< 256 pixels a task: enough work, small enough to balance
+
+/// What the tracing of one render's tiles shares.
+struct TileContext {
+  RTCScene scene;
+  const Shader& shader;
+  const Frame& frame;
+  const DirectionTable& directions;
+  LinearImages& out;
+};
+
+/// Traces the kTilePx x kTilePx tile at (tx, ty) in packets of `packet_width` (8 or 16) rays.
+void trace_tile(const TileContext& context, int packet_width, int tx, int ty);
+
+/// One pixel with single rays (rtcIntersect1, rtcOccluded1) and no caches: the plain algorithm
+/// the packet path must reproduce.
+void trace_reference_pixel(RTCScene scene, const Shader& shader, const Frame& frame,
+                           const CameraModel& model, int x, int y, LinearImages& out);
+
+/// A single ray from `origin` along unit `dir`, from 0 to `tfar`.
+void set_ray(RTCRay& ray, const Vec3f& origin, const Vec3f& dir, float tfar);
+
 }  // namespace evg::sim::render_detail
