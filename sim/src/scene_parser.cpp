@@ -143,9 +143,7 @@ void section(const MapReader& top, const std::string& key, T& out, F&& parse) {
   r.finish();
 }
 
-}  // namespace
-
-Scene load_scene(const std::string& path) {
+Scene parse_scene(const std::string& path) {
   const SceneFile file{path, std::filesystem::path(path).parent_path().string()};
   const YAML::Node root = read_yaml(path);
   const MapReader top(root, "", file);
@@ -175,6 +173,16 @@ Scene load_scene(const std::string& path) {
   detail::parse_objects(top.child("objects"), file, scene);
   top.finish();
   return scene;
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path) {
+  try {
+    return parse_scene(path);
+  } catch (const YAML::Exception& e) {  // anything the typed reads did not anticipate
+    throw InputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", e.msg);
+  }
 }
 
 }  // namespace evg::sim

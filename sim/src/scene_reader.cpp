@@ -42,10 +42,15 @@ void MapReader::fail(const std::string& key, const std::string& message) const {
 }
 
 void MapReader::finish() const {
+  std::set<std::string> seen;
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
-    if (used_.count(key) == 0)
-      throw InputError(file_.path, detail::line_of(entry.first), key_path(key), "unknown key");
+    const int at = detail::line_of(entry.first);
+    if (!entry.first.IsScalar())
+      throw InputError(file_.path, at, key_path_, "keys must be plain names");
+    const std::string key = entry.first.Scalar();
+    if (!seen.insert(key).second)
+      throw InputError(file_.path, at, key_path(key), "key given twice");
+    if (used_.count(key) == 0) throw InputError(file_.path, at, key_path(key), "unknown key");
   }
 }
 

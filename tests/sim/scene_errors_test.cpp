@@ -119,6 +119,11 @@ TEST_F(SceneErrors, MissingRequiredKeysAndDuplicates) {
   expect_error(replace(kBase, "{type: floor,", "{type: floor, name: w,"), {8, "objects[1].name"});
 }
 
+TEST_F(SceneErrors, RepeatedAndNonScalarKeys) {
+  expect_error(kBase + "name: again\n", {9, "name"});
+  expect_error(kBase + "[a, b]: 1\n", {9, ""});
+}
+
 TEST_F(SceneErrors, SyntaxErrorNamesTheLine) {
   expect_error(replace(kBase, "traverse: {stops: 3}", "traverse: {stops: 3"), {4, ""});
 }
