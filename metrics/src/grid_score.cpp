@@ -108,6 +108,59 @@ DenseGrid<std::uint8_t> classify(const DenseGrid<float>& evidence, const Thresho
   return classes;
 }
 
+namespace {
+
+/// Pass 1: the counts, and each predicted occupied observed cell's distance to the truth.
+Accumulators measure_predicted(const DenseGrid<std::uint8_t>& classes,
+                               const DenseGrid<std::uint8_t>& truth,
+                               const std::vector<std::vector<int>>& layer_bands,
+                               std::size_t band_count) {
+  const DenseGrid<float> to_truth =
+      squared_distance_transform(truth, FeatureTest{kTruthOccupied, kTruthOccupied});
+  const std::uint8_t* c = classes.data();
+  const std::uint8_t* t = truth.data();
+  const float* d = to_truth.data();
+  return accumulate(classes.spec(), layer_bands, band_count,
+                    [&](std::size_t begin, std::size_t end, BandAccumulator& a) {
+                      CellCounts& n = a.counts;
+                      for (std::size_t i = begin; i < end; ++i) {
+                        if (!(t[i] & kTruthObserved)) continue;
+                        const bool occupied = t[i] & kTruthOccupied;
+                        if (c[i] == kOccupiedClass) {
+                          ++(occupied ? n.occupied_called_occupied : n.free_called_occupied);
+                          n.predicted_near_true += d[i] <= kWithinOneCellSq;
+                          a.distances.add(d[i]);
+                        } else if (c[i] == kEmptyClass) {
+                          ++(occupied ? n.occupied_called_empty : n.free_called_empty);
+                        } else {
+                          ++(occupied ? n.occupied_called_unknown : n.free_called_unknown);
+                        }
+                      }
+                    });
+}
+
+/// Pass 2: each truly occupied observed cell's distance to the prediction.
+Accumulators measure_true(const DenseGrid<std::uint8_t>& classes,
+                          const DenseGrid<std::uint8_t>& truth,
+                          const std::vector<std::vector<int>>& layer_bands,
+                          std::size_t band_count) {
+  const DenseGrid<float> to_predicted =
+      squared_distance_transform(classes, FeatureTest{0xFF, kOccupiedClass});
+  const std::uint8_t* t = truth.data();
+  const float* d = to_predicted.data();
+  constexpr std::uint8_t kSeenOccupied = kTruthObserved | kTruthOccupied;
+  return accumulate(classes.spec(), layer_bands, band_count,
+                    [&](std::size_t begin, std::size_t end, BandAccumulator& a) {
+                      for (std::size_t i = begin; i < end; ++i) {
+                        if ((t[i] & kSeenOccupied) != kSeenOccupied) continue;
+                        a.counts.true_near_predicted += d[i] <= kWithinOneCellSq;
+                        a.distances.add(d[i]);
+                      }
+                    });
+}
+
+}  // namespace
+
 GridScore score_classes(const DenseGrid<std::uint8_t>& classes,
                         const DenseGrid<std::uint8_t>& truth, double floor_z,
                         const ScoreParams& params, const ProgressFn& progress) {
@@ -117,53 +170,15 @@ GridScore score_classes(const DenseGrid<std::uint8_t>& classes,
                      describe(truth.spec()) + ") differ in shape");
   const GridSpec& spec = classes.spec();
   const auto report = [&](std::size_t done) {
-    if (progress) progress("score", done, 4);
+    if (progress) progress("score", done, 3);
   };
   const auto layer_bands = bands_of_layers(spec, floor_z, params.bands);
   const std::size_t band_count = params.bands.size() + 1;
-  const std::uint8_t* c = classes.data();
-  const std::uint8_t* t = truth.data();
-
-  // Pass 1: counts, and each predicted occupied cell's distance to the truth.
-  Accumulators from_predicted;
-  {
-    const DenseGrid<float> to_truth =
-        squared_distance_transform(truth, FeatureTest{kTruthOccupied, kTruthOccupied});
-    report(1);
-    const float* d = to_truth.data();
-    from_predicted = accumulate(
-        spec, layer_bands, band_count, [&](std::size_t begin, std::size_t end, BandAccumulator& a) {
-          CellCounts& n = a.counts;
-          for (std::size_t i = begin; i < end; ++i) {
-            if (!(t[i] & kTruthObserved)) continue;
-            const bool occupied = t[i] & kTruthOccupied;
-            if (c[i] == kOccupiedClass) {
-              ++(occupied ? n.occupied_called_occupied : n.free_called_occupied);
-              n.predicted_near_true += d[i] <= kWithinOneCellSq;
-              a.distances.add(d[i]);
-            } else if (c[i] == kEmptyClass) {
-              ++(occupied ? n.occupied_called_empty : n.free_called_empty);
-            } else {
-              ++(occupied ? n.occupied_called_unknown : n.free_called_unknown);
-            }
-          }
-        });
-    report(2);
-  }
-  // Pass 2: each truly occupied observed cell's distance to the prediction.
-  const DenseGrid<float> to_predicted =
-      squared_distance_transform(classes, FeatureTest{0xFF, kOccupiedClass});
-  report(3);
-  const float* d = to_predicted.data();
-  Accumulators from_true = accumulate(
-      spec, layer_bands, band_count, [&](std::size_t begin, std::size_t end, BandAccumulator& a) {
-        for (std::size_t i = begin; i < end; ++i) {
-          if ((t[i] & (kTruthObserved | kTruthOccupied)) != (kTruthObserved | kTruthOccupied))
-            continue;
-          a.counts.true_near_predicted += d[i] <= kWithinOneCellSq;
-          a.distances.add(d[i]);
-        }
-      });
+  // One float distance grid alive at a time: each pass frees its own.
+  Accumulators from_predicted = measure_predicted(classes, truth, layer_bands, band_count);
+  report(1);
+  Accumulators from_true = measure_true(classes, truth, layer_bands, band_count);
+  report(2);
 
   GridScore score;
   score.spec = spec;
@@ -171,7 +186,7 @@ GridScore score_classes(const DenseGrid<std::uint8_t>& classes,
   score.thresholds = params.thresholds;
   score.cells = spec.cell_count();
   for (std::size_t i = 0; i < truth.size(); ++i)
-    score.truly_occupied += (t[i] & kTruthOccupied) != 0;
+    score.truly_occupied += (truth[i] & kTruthOccupied) != 0;
   for (std::size_t b = 0; b < band_count; ++b) {
     BandScore s;
     s.name = b == 0 ? "all" : params.bands[b - 1].name;
@@ -182,7 +197,7 @@ GridScore score_classes(const DenseGrid<std::uint8_t>& classes,
     s.completeness = from_true[b].distances.stats(spec.cell_size);
     score.bands.push_back(std::move(s));
   }
-  report(4);
+  report(3);
   return score;
 }
 
