@@ -166,6 +166,60 @@ TEST(RenderConsistency, FootprintSamplingTamesFineTextureAliasing) {
   EXPECT_LT(filtered, 0.7 * point);  // 4 independent samples would give 0.5
 }
 
+TEST(RenderConsistency, ImageTexturesFollowUvAndFootprintSamplesShiftUv) {
+  World world;
+  Material m = paint("poster", {0.5, 0.5, 0.5});
+  m.pattern = Pattern::kImage;
+  m.texture = 0;
+  world.materials = {m};
+  ImageU8 texture(8, 8, 3);
+  const int colours[4][3] = {{230, 20, 20}, {20, 230, 20}, {20, 20, 230}, {230, 230, 230}};
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x)
+      for (int c = 0; c < 3; ++c) texture.at(x, y, c) = colours[(x >= 4) + 2 * (y >= 4)][c];
+  world.textures = {texture};
+  Mesh poster = quad_mesh({0, 0, 2}, {0.5, 0, 0}, {0, 0.5, 0}, 0, "poster");
+  poster.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // u = x + 0.5, v = y + 0.5 on the quad
+  world.meshes = {poster};
+  world.ambient = 1.0;
+  const CameraModel model = CameraModel::ideal(64, 64, 0.6);
+  auto render = [&](int samples) {
+    RenderSettings settings;
+    settings.albedo_samples = samples;
+    return Renderer(world, settings).render_linear(model, Pose::Identity(), std::nullopt, {});
+  };
+  const LinearImages point = render(1), filtered = render(4);
+  int interior = 0, blended = 0;
+  for (int y = 1; y < 63; ++y)
+    for (int x = 1; x < 63; ++x) {
+      if (point.material.at(x, y) != 0) continue;
+      const Vec3 d = model.ray(Vec2(x, y));
+      const Vec3 p = d * (point.depth.at(x, y) / d.z());
+      const Eigen::Vector2f uv(float(p.x() + 0.5), float(p.y() + 0.5));
+      const Vec3 expected = surface_albedo(world, m, p, Vec3(0, 0, -1), uv);
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(point.plain.at(x, y, c), expected[c], 1e-4);
+      const bool inside = std::abs(uv.x() - 0.5f) > 0.1f && std::abs(uv.y() - 0.5f) > 0.1f &&
+                          uv.minCoeff() > 0.1f && uv.maxCoeff() < 0.9f;
+      for (int c = 0; c < 3; ++c) {
+        float lo = 1, hi = 0;  // a box filter over the pixel stays within its neighbours
+        for (int j = -1; j <= 1; ++j)
+          for (int i = -1; i <= 1; ++i)
+            if (point.material.at(x + i, y + j) == 0)
+              lo = std::min(lo, point.plain.at(x + i, y + j, c)),
+              hi = std::max(hi, point.plain.at(x + i, y + j, c));
+        EXPECT_GE(filtered.plain.at(x, y, c), lo - 1e-4f);
+        EXPECT_LE(filtered.plain.at(x, y, c), hi + 1e-4f);
+        if (inside) EXPECT_NEAR(filtered.plain.at(x, y, c), point.plain.at(x, y, c), 1e-4);
+      }
+      interior += inside;
+      blended += std::abs(filtered.plain.at(x, y) - point.plain.at(x, y)) > 0.01f;
+    }
+  EXPECT_GT(interior, 500);
+  // Bilinear texels are ramps, which a box filter leaves unchanged: only pixels at the ramps'
+  // kinks change, and only if the samples really move in uv.
+  EXPECT_GT(blended, 4);
+}
+
 TEST(RenderConsistency, BadWorldsAndCamerasAreRejected) {
   World world = corridor();
   world.meshes[1].material = 7;
