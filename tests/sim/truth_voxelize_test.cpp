@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "evg/core/error.hpp"
+#include "evg/sim/scene.hpp"
 #include "evg/sim/truth.hpp"
 
 namespace evg::sim {
@@ -342,6 +343,25 @@ TEST(TruthFastVsReference, DeterministicAndProgressReachesTheEnd) {
       });
   EXPECT_EQ(last, total);
   expect_same(a, voxelize(w, g));
+}
+
+TEST(TruthFastVsReference, DefaultHallwayRegion) {
+  // Real materials (procedural patterns) and the scene's own meshes, by a door.
+  const Scene scene = load_scene(std::string(EVG_SOURCE_DIR) + "/scenes/hallway.scene");
+  GridSpec g = scene.grid;
+  g.dims = CellIndex(12, 12, 12);
+  g.origin = Vec3(4.78, 1.9, -0.04);
+  const TruthGrid fast = voxelize(scene.world, g);
+  EXPECT_GT(fast.stats.surface_cells, 50u);
+  expect_same(fast, voxelize_reference(scene.world, g));
+  // The whole hallway on a coarse grid (8 cm): every solid closed, walls and floor filled.
+  GridSpec coarse = scene.grid;
+  coarse.dims = CellIndex(128, 128, 32);
+  coarse.cell_size = 0.08;
+  const TruthGrid full = voxelize(scene.world, coarse);
+  EXPECT_TRUE(full.stats.open_solids.empty())
+      << full.stats.open_solids.size() << " open solids, first: " << full.stats.open_solids[0];
+  EXPECT_GT(full.stats.interior_cells, 200u);
 }
 
 TEST(TruthBadInput, NamesTheMeshAndTheField) {
