@@ -44,6 +44,7 @@ void run_simulate(const SimulateArgs& a) {
               r.observed_cells, scene.grid.cell_count());
   if (options.pictures)
     std::printf("pictures   %s/pictures/run.png and one per view\n", r.out_dir.c_str());
+  std::fflush(stdout);  // before main() prints the time and peak memory on stderr
 }
 
 const RegisterCommand kSimulate{Command{

@@ -50,23 +50,8 @@ double solve_scale(const RigCamera& truth, const CalibrationError& e, double tar
 
 }  // namespace
 
-void validate_imperfections(const ImperfectionParams& p, const std::string& where) {
-  auto check = [&](const char* key, double v, double max) {
-    if (!std::isfinite(v) || v < 0 || v > max)
-      throw InputError(where, 0, key,
-                       "must be in [0, " + std::to_string(max) + "], got " + std::to_string(v));
-  };
-  check("k1_max", p.k1_max, 0.5);
-  check("principal_offset_px", p.principal_offset_px, 100.0);
-  check("misalignment_rad", p.misalignment_rad, 0.2);
-  check("gamma_spread", p.gamma_spread, 0.9);
-  check("noise_sigma", p.noise_sigma, 64.0);
-  check("blur_px", p.blur_px, 10.0);
-  check("calibration_residual_px", p.calibration_residual_px, 50.0);
-}
-
 TrueCameras draw_true_cameras(const Rig& nominal, const ImperfectionParams& p, std::uint64_t seed) {
-  validate_imperfections(p);
+  p.validate();
   TrueCameras out;
   out.rig = nominal;
   for (std::size_t i = 0; i < nominal.size(); ++i) {

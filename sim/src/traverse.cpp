@@ -3,8 +3,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "evg/core/error.hpp"
-
 namespace evg::sim {
 namespace {
 
@@ -15,20 +13,6 @@ double yaw_of(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 }  // namespace
 
-void validate_traverse(const TraverseParams& t, const std::string& where) {
-  auto bad = [&](const char* key, const std::string& why) { throw InputError(where, 0, key, why); };
-  if (!t.start.allFinite()) bad("start", "must be finite");
-  if (!std::isfinite(t.direction_rad)) bad("direction", "must be finite");
-  if (t.stops < 1 || t.stops > 100000)
-    bad("stops", "must be in 1..100000, got " + std::to_string(t.stops));
-  if (t.headings < 1 || t.headings > 360)
-    bad("headings", "must be in 1..360, got " + std::to_string(t.headings));
-  if (!(t.spacing_m >= 0.0) || !std::isfinite(t.spacing_m))
-    bad("spacing", "must be a finite distance >= 0 m");
-  if (!(t.rig_height_m > 0.0) || !std::isfinite(t.rig_height_m))
-    bad("rig_height", "must be a finite height > 0 m");
-}
-
 std::string view_id(std::size_t index) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "v%03zu", index);
@@ -37,7 +21,7 @@ std::string view_id(std::size_t index) {
 
 std::vector<PlannedView> plan_views(const TraverseParams& t, double floor_z,
                                     const std::vector<Pose>& T_world_rig_overhead) {
-  validate_traverse(t);
+  t.validate();
   const Vec3 along(std::cos(t.direction_rad), std::sin(t.direction_rad), 0.0);
   const Vec3 first(t.start.x(), t.start.y(), floor_z + t.rig_height_m);
   std::vector<PlannedView> views;

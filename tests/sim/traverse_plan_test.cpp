@@ -91,13 +91,13 @@ TEST(TraversePlan, BadTraverseNamesTheKey) {
   }
   t = seed_traverse();
   t.headings = -1;
-  EXPECT_THROW(validate_traverse(t), InputError);
+  EXPECT_THROW((void)plan_views(t, 0.0, {}), InputError);
   t = seed_traverse();
   t.spacing_m = std::nan("");
-  EXPECT_THROW(validate_traverse(t), InputError);
+  EXPECT_THROW((void)plan_views(t, 0.0, {}), InputError);
   t = seed_traverse();
   t.rig_height_m = 0.0;
-  EXPECT_THROW(validate_traverse(t), InputError);
+  EXPECT_THROW((void)plan_views(t, 0.0, {}), InputError);
 }
 
 }  // namespace

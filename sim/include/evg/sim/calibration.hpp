@@ -24,7 +24,8 @@ struct TrueCameras {
 /// k1 in [-k1_max, k1_max]; cx, cy offsets in [-offset, offset] px; mount rotation in
 /// [-misalignment, misalignment] rad about each optical axis (translation exact); gamma per
 /// channel in [1 - spread, 1 + spread]; noise sigma as stated; blur sigma in [0, blur_px]
-/// per image axis. Switched-off imperfections leave the nominal value.
+/// per image axis. Switched-off imperfections leave the nominal value. Throws
+/// evg::InputError (ImperfectionParams::validate()) for amounts out of range.
 [[nodiscard]] TrueCameras draw_true_cameras(const Rig& nominal, const ImperfectionParams& p,
                                             std::uint64_t seed);
 

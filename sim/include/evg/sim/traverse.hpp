@@ -17,15 +17,13 @@ struct PlannedView {
   Pose T_world_rig = Pose::Identity();  ///< true pose
 };
 
-/// Throws evg::InputError (file `where`, key e.g. "stops") for a traverse that cannot be run.
-void validate_traverse(const TraverseParams& traverse, const std::string& where = "traverse");
-
 /// View id of plan index i: "v" and at least three digits.
 [[nodiscard]] std::string view_id(std::size_t index);
 
 /// Stop-major ground views (stop s, heading h is view s * headings + h), the rig
 /// `rig_height_m` above `floor_z`, headings evenly spaced starting at the direction of travel;
-/// then one overhead view per pose in `T_world_rig_overhead`.
+/// then one overhead view per pose in `T_world_rig_overhead`. Throws evg::InputError
+/// (TraverseParams::validate()) for a traverse that cannot be run.
 [[nodiscard]] std::vector<PlannedView> plan_views(const TraverseParams& traverse, double floor_z,
                                                   const std::vector<Pose>& T_world_rig_overhead);
 
