@@ -5,10 +5,12 @@
 
 #include "command.hpp"
 #include "evg/core/error.hpp"
+#include "evg/mapper/ranges_io.hpp"
 #include "evg/metrics/baseline.hpp"
 #include "evg/metrics/score_inputs.hpp"
 #include "evg/metrics/score_json.hpp"
 #include "evg/metrics/score_pictures.hpp"
+#include "evg/metrics/range_score.hpp"
 #include "evg/metrics/score_report.hpp"
 #include "terminal.hpp"
 
@@ -23,6 +25,7 @@ struct ScoreOptions {
   std::vector<double> slices;  ///< [m above floor]
   Thresholds thresholds;
   int picture_scale = 1;
+  std::string ranges;  ///< stereo ranges file (.evr): the --ranges mode
 };
 
 double parse_number(const std::string& text, const std::string& key) {
@@ -89,8 +92,20 @@ void score_grid(const ScoreOptions& o) {
   if (!o.baseline.empty()) compare_with_baseline(score, o);
 }
 
+/// The ranges mode: an `evgrid stereo` ranges file against DATASET's truth.
+void score_ranges(const ScoreOptions& o) {
+  if (!o.grid.empty()) throw InputError("score", 0, "GRID", "give a grid or --ranges, not both");
+  const metrics::RangeScore score =
+      metrics::score_ranges(mapper::read_ranges(o.ranges), o.dataset, {}, progress_printer());
+  std::printf("%s", metrics::format_range_score(score).c_str());
+  if (!o.json_out.empty()) {
+    metrics::write_range_score_json(o.json_out, score);
+    std::printf("\nwrote %s\n", o.json_out.c_str());
+  }
+}
+
 void run(const ScoreOptions& o) {
-  // Stereo range scoring (--ranges RANGES) joins here as its own mode beside score_grid().
+  if (!o.ranges.empty()) return score_ranges(o);
   if (o.grid.empty()) throw InputError("score", 0, "GRID", "give the evidence grid to score");
   score_grid(o);
 }
@@ -100,6 +115,7 @@ void setup(CLI::App& sub) {
   sub.add_option("GRID", o->grid,
                  "evidence grid (.evg); a GRID.colour.evc beside it is scored too");
   sub.add_option("--truth", o->dataset, "data set directory with the truth")->required();
+  sub.add_option("--ranges", o->ranges, "score this stereo ranges file (.evr) instead of a grid");
   sub.add_option("--json", o->json_out, "write the scores as JSON here");
   sub.add_option("--baseline", o->baseline, "compare with an earlier --json; exit 3 if worse");
   sub.add_option("--tolerance", o->tolerances,

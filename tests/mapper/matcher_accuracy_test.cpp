@@ -26,13 +26,14 @@ double correct_fraction(const ViewRanges& ranges, const Rig& rig, const Syntheti
     const RigCamera& cam = rig.cameras[f.camera];
     double baseline = 0;
     for (const RigCamera& other : rig.cameras)
-      baseline = std::max(baseline,
-                          (other.T_rig_camera.translation() - cam.T_rig_camera.translation()).norm());
+      baseline = std::max(
+          baseline, (other.T_rig_camera.translation() - cam.T_rig_camera.translation()).norm());
     const Vec3 d_camera = cam.T_rig_camera.linear().transpose() * f.direction_world;
     const double z = f.best_range() * d_camera.z();
     const double z_true = shot.depth[f.camera].at(int(f.pixel.x()), int(f.pixel.y()));
     ++total;
-    correct += f.best >= 0 && std::abs(z - z_true) <= tol_px * z_true * z_true / (cam.model.fx * baseline);
+    correct +=
+        f.best >= 0 && std::abs(z - z_true) <= tol_px * z_true * z_true / (cam.model.fx * baseline);
   }
   return total ? double(correct) / total : 0.0;
 }
@@ -58,8 +59,8 @@ TEST(MatcherAccuracy, TrinocularWallIsRangedCorrectly) {
 
 TEST(MatcherAccuracy, CorridorAllCamerasContribute) {
   const Rig rig = test_rig();
-  const auto shot = render_synthetic(SyntheticScene::corridor(-0.5, 4.0, 1.2), rig,
-                                     Pose::Identity());
+  const auto shot =
+      render_synthetic(SyntheticScene::corridor(-0.5, 4.0, 1.2), rig, Pose::Identity());
   const StereoRanger ranger(rig, quick_params());
   const ViewRanges r = ranger.range_images(shot.images, Pose::Identity(), "corridor");
   int per_camera[3] = {0, 0, 0};

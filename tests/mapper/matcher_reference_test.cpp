@@ -24,8 +24,8 @@ Rig small_rig() {
 void expect_same_curves(const StereoParams& params, const SyntheticShot& shot, const Rig& rig) {
   const StereoRanger ranger(rig, params);
   const MatchView view = ranger.prepare(shot.images, Pose::Identity());
-  auto points = pick_interest_points(view.images, ranger.sectors(), params,
-                                     ranger.setup().window.radius + 1);
+  auto points =
+      pick_interest_points(view.images, ranger.sectors(), params, ranger.setup().window.radius + 1);
   ASSERT_GE(points.size(), 20u);
   points.resize(20);
   const auto fast = match_features(view, ranger.setup(), points);
@@ -44,9 +44,9 @@ void expect_same_curves(const StereoParams& params, const SyntheticShot& shot, c
 class FastVsReference : public ::testing::Test {
  protected:
   Rig rig = small_rig();
-  SyntheticShot shot = render_synthetic(SyntheticScene::corridor(-0.5, 3.0, 1.0), rig,
-                                        Pose::Identity(),
-                                        {{0, {0, 0}}, {9, {0.4, 0}}, {-25, {0, 0.6}}});
+  SyntheticShot shot =
+      render_synthetic(SyntheticScene::corridor(-0.5, 3.0, 1.0), rig, Pose::Identity(),
+                       {{0, {0, 0}}, {9, {0.4, 0}}, {-25, {0, 0.6}}});
   StereoParams base() const {
     StereoParams p;
     p.max_features = 200;
@@ -97,8 +97,8 @@ TEST(MatchWindow, RoundAndSquareAreas) {
   EXPECT_EQ(round.radius, 4);
   for (std::size_t i = 0; i < round.runs.size(); ++i) {
     const auto& r = round.runs[i];
-    EXPECT_EQ(r.dx0, -(r.length / 2));                                        // symmetric rows
-    EXPECT_EQ(r.length, round.runs[round.runs.size() - 1 - i].length);        // and columns
+    EXPECT_EQ(r.dx0, -(r.length / 2));                                  // symmetric rows
+    EXPECT_EQ(r.length, round.runs[round.runs.size() - 1 - i].length);  // and columns
   }
   const MatchWindow square = MatchWindow::make(65, false);
   EXPECT_EQ(square.area, 64);
@@ -119,7 +119,8 @@ TEST(RangeHypotheses, PixelStepsFarAndVoxelStepsNear) {
   for (std::size_t h = 1; h < ranges.size(); ++h) {
     const double step = ranges[h] - ranges[h - 1];
     double moved = 0;
-    for (const Track& t : tracks) moved = std::max(moved, (t.pixel(ranges[h]) - t.pixel(ranges[h - 1])).norm());
+    for (const Track& t : tracks)
+      moved = std::max(moved, (t.pixel(ranges[h]) - t.pixel(ranges[h - 1])).norm());
     if (std::abs(step - p.voxel_m) < 1e-4) {
       ++voxel_steps;
       EXPECT_GE(moved, 0.95 * p.step_px);  // near: a voxel moves more than a pixel

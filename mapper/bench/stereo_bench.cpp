@@ -1,0 +1,71 @@
+// Stereo front end speed on a 10,000-feature trinocular view (640x480, synthetic corridor):
+// the fast matcher beside the plain reference matcher on the same features, and the whole view.
+#include <benchmark/benchmark.h>
+
+#include "evg/mapper/matcher_kernel.hpp"
+#include "evg/mapper/stereo.hpp"
+#include "evg/mapper/stereo_synthetic.hpp"
+
+namespace {
+
+using namespace evg::mapper;
+
+struct BenchView {
+  evg::Rig rig = evg::make_equilateral_rig(evg::EquilateralRigParams{});
+  StereoParams params;
+  SyntheticShot shot;
+  std::unique_ptr<StereoRanger> ranger;
+  MatchView view;
+  std::vector<InterestPoint> points;
+
+  BenchView() {
+    shot = render_synthetic(SyntheticScene::corridor(-0.4, 6.0, 1.1), rig, evg::Pose::Identity());
+    ranger = std::make_unique<StereoRanger>(rig, params);
+    view = ranger->prepare(shot.images, evg::Pose::Identity());
+    points = pick_interest_points(view.images, ranger->sectors(), params,
+                                  ranger->setup().window.radius + 1);
+  }
+  static const BenchView& get() {
+    static const BenchView v;
+    return v;
+  }
+};
+
+std::vector<InterestPoint> first(const std::vector<InterestPoint>& p, std::size_t n) {
+  return {p.begin(), p.begin() + std::min(n, p.size())};
+}
+
+void BM_MatchView10k(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(match_features(b.view, b.ranger->setup(), b.points));
+  state.counters["features"] = double(b.points.size());
+  state.SetLabel(window_ssd_isa());
+}
+BENCHMARK(BM_MatchView10k)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RangeWholeView10k(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(b.ranger->range_images(b.shot.images, evg::Pose::Identity(), "v"));
+}
+BENCHMARK(BM_RangeWholeView10k)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Side by side on the same 200 features: the ratio of these two is the speed-up.
+void BM_MatchFast200(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  const auto pts = first(b.points, 200);
+  for (auto _ : state) benchmark::DoNotOptimize(match_features(b.view, b.ranger->setup(), pts));
+}
+BENCHMARK(BM_MatchFast200)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_MatchReference200(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  const auto pts = first(b.points, 200);
+  for (auto _ : state)
+    for (const auto& p : pts)
+      benchmark::DoNotOptimize(match_feature_reference(b.view, b.ranger->setup(), p));
+}
+BENCHMARK(BM_MatchReference200)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
