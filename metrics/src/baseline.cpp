@@ -88,6 +88,8 @@ json read_baseline(const std::string& path) {
     throw InputError(path, 0, "schema_version", "must be " + std::to_string(kScoreSchemaVersion));
   if (!j.contains("bands") || !j["bands"].is_object())
     throw InputError(path, 0, "bands", "missing or not an object");
+  for (const auto& [name, band] : j["bands"].items())
+    if (!band.is_object()) throw InputError(path, 0, "bands." + name, "is not an object");
   return j;
 }
 
@@ -131,6 +133,28 @@ void warn_on_other_truth(const json& base, const json& now, BaselineComparison& 
                              count + " cells " + base.at(p).dump() + " then, " + now.at(p).dump() +
                              " now");
   }
+}
+
+BaselineComparison compare_parsed(const GridScore& current, const json& base,
+                                  const std::string& baseline_path, const Tolerances& tolerances) {
+  const json now = json::parse(score_to_json(current));
+  BaselineComparison out;
+  warn_on_other_truth(base, now, out);
+  std::vector<Comparable> all;
+  for (const auto& [band, ignored] : base["bands"].items()) {
+    const auto more = band_comparables(band);
+    all.insert(all.end(), more.begin(), more.end());
+  }
+  for (const auto& [band, ignored] : now["bands"].items())
+    if (!base["bands"].contains(band))
+      out.warnings.push_back("band '" + band + "' is new: no baseline to compare with");
+  if (base.contains("colour") || now.contains("colour")) {
+    const auto more = colour_comparables();
+    all.insert(all.end(), more.begin(), more.end());
+  }
+  for (const Comparable& c : all)
+    out.metrics.push_back(judge(c, base, now, baseline_path, tolerance_for(tolerances, c)));
+  return out;
 }
 
 }  // namespace
@@ -187,25 +211,11 @@ std::vector<MetricComparison> BaselineComparison::with(Change change) const {
 BaselineComparison compare_to_baseline(const GridScore& current, const std::string& baseline_path,
                                        const Tolerances& tolerances) {
   tolerances.validate();
-  const json base = read_baseline(baseline_path);
-  const json now = json::parse(score_to_json(current));
-  BaselineComparison out;
-  warn_on_other_truth(base, now, out);
-  std::vector<Comparable> all;
-  for (const auto& [band, ignored] : base["bands"].items()) {
-    const auto more = band_comparables(band);
-    all.insert(all.end(), more.begin(), more.end());
+  try {
+    return compare_parsed(current, read_baseline(baseline_path), baseline_path, tolerances);
+  } catch (const json::exception& e) {  // a key of the wrong type somewhere in the file
+    throw InputError(baseline_path, 0, "", std::string("unexpected contents: ") + e.what());
   }
-  for (const auto& [band, ignored] : now["bands"].items())
-    if (!base["bands"].contains(band))
-      out.warnings.push_back("band '" + band + "' is new: no baseline to compare with");
-  if (base.contains("colour") || now.contains("colour")) {
-    const auto more = colour_comparables();
-    all.insert(all.end(), more.begin(), more.end());
-  }
-  for (const Comparable& c : all)
-    out.metrics.push_back(judge(c, base, now, baseline_path, tolerance_for(tolerances, c)));
-  return out;
 }
 
 }  // namespace evg::metrics

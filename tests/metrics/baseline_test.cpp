@@ -119,6 +119,9 @@ TEST(Baseline, BadBaselineFilesAreClearErrors) {
   EXPECT_THROW((void)compare_to_baseline(wall_score(0), tmp.file("none.json"), {}), IoError);
   std::ofstream(tmp.file("broken.json")) << "{ \"format\": ";
   EXPECT_THROW((void)compare_to_baseline(wall_score(0), tmp.file("broken.json"), {}), IoError);
+  std::ofstream(tmp.file("typed.json"))
+      << R"({"format": "evgrid-score", "schema_version": 1, "bands": {"all": 7}})";
+  EXPECT_THROW((void)compare_to_baseline(wall_score(0), tmp.file("typed.json"), {}), InputError);
   std::ofstream(tmp.file("other.json")) << R"({"format": "something-else"})";
   try {
     (void)compare_to_baseline(wall_score(0), tmp.file("other.json"), {});
