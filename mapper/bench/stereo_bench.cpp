@@ -1,6 +1,7 @@
 // Stereo front end speed on a 10,000-feature trinocular view (640x480, synthetic corridor):
 // the fast matcher beside the plain reference matcher on the same features, and the whole view.
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include "evg/mapper/matcher_kernel.hpp"
 #include "evg/mapper/stereo.hpp"
@@ -19,7 +20,9 @@ struct BenchView {
   std::vector<InterestPoint> points;
 
   BenchView() {
-    shot = render_synthetic(SyntheticScene::corridor(-0.4, 6.0, 1.1), rig, evg::Pose::Identity());
+    SyntheticScene scene = SyntheticScene::corridor(-0.4, 6.0, 1.1);
+    for (auto& plane : scene.planes) plane.texture_cell_m = 0.004;  // enough maxima for 10,000
+    shot = render_synthetic(scene, rig, evg::Pose::Identity());
     ranger = std::make_unique<StereoRanger>(rig, params);
     view = ranger->prepare(shot.images, evg::Pose::Identity());
     points = pick_interest_points(view.images, ranger->sectors(), params,
@@ -44,6 +47,15 @@ void BM_MatchView10k(benchmark::State& state) {
 }
 BENCHMARK(BM_MatchView10k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// One thread: its CPU time is the whole work, a load-independent figure on a busy machine.
+void BM_MatchView10kOneThread(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(match_features(b.view, b.ranger->setup(), b.points));
+}
+BENCHMARK(BM_MatchView10kOneThread)->Unit(benchmark::kMillisecond);
+
 void BM_RangeWholeView10k(benchmark::State& state) {
   const BenchView& b = BenchView::get();
   for (auto _ : state)
@@ -58,6 +70,14 @@ void BM_MatchFast200(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(match_features(b.view, b.ranger->setup(), pts));
 }
 BENCHMARK(BM_MatchFast200)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_MatchFast200OneThread(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  const auto pts = first(b.points, 200);
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (auto _ : state) benchmark::DoNotOptimize(match_features(b.view, b.ranger->setup(), pts));
+}
+BENCHMARK(BM_MatchFast200OneThread)->Unit(benchmark::kMillisecond);
 
 void BM_MatchReference200(benchmark::State& state) {
   const BenchView& b = BenchView::get();
