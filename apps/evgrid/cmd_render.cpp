@@ -27,10 +27,11 @@ struct RenderArgs {
   double fps = 4.0;
 };
 
-/// "GRID.evg" -> "GRID.colour.evc".
+/// "GRID.evg" -> "GRID.colour.evc"; any other name gets ".colour.evc" appended.
 std::string companion_of(const std::string& grid_path) {
-  std::filesystem::path p(grid_path);
-  return (p.parent_path() / (p.stem().string() + ".colour.evc")).string();
+  const std::filesystem::path p(grid_path);  // docs/grid-format.md: a grid that carries colour
+  const std::string base = p.extension() == ".evg" ? p.stem().string() : p.filename().string();
+  return (p.parent_path() / (base + ".colour.evc")).string();
 }
 
 io::SparseColours colours_for(const RenderArgs& a, const DenseGrid<float>& grid) {
