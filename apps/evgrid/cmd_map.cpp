@@ -1,19 +1,23 @@
 // evgrid map: range every ground view of a data set with the stereo front end and accumulate
 // the sensor model's evidence cones into a float log-odds grid of the data set's shape.
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/mapper/map_builder.hpp"
+#include "evg/mapper/map_builder_peer.hpp"
 #include "evg/mapper/sensor_model.hpp"
+#include "evg/mapper/stereo.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
 namespace {
 
 struct MapArgs {
-  std::string dataset_dir, out, model_path, views, save_model;
+  std::string dataset_dir, out, model_path, views, save_model, peer_out;
   std::string prior_probe = "off";
 };
 
@@ -33,6 +37,11 @@ void print_summary(const DenseGrid<float>& grid, const mapper::MapStats& stats) 
   }
   std::printf("views %zu, rays added %zu, skipped %zu, cell updates %zu\n", stats.views,
               stats.rays_added, stats.rays_skipped, stats.cell_updates);
+  std::printf("stereo %.2f s, evidence %.2f s (%.0f rays/s)\n", stats.ranging_seconds,
+              stats.evidence_seconds,
+              stats.evidence_seconds > 0
+                  ? (stats.rays_added + stats.rays_skipped) / stats.evidence_seconds
+                  : 0.0);
   std::printf("cells: %zu occupied (> %.1f), %zu empty (< %.1f), %zu unknown of %zu\n", occupied,
               th.occupied, empty, th.empty, grid.size() - occupied - empty, grid.size());
 }
@@ -50,10 +59,28 @@ void run_map(const MapArgs& a) {
   std::fprintf(stderr, "mapping %zu views of %s into %dx%dx%d cells, Prior Probe %s\n",
                views.size(), a.dataset_dir.c_str(), dataset.grid.dims.x(), dataset.grid.dims.y(),
                dataset.grid.dims.z(), options.prior_probe ? "on" : "off");
+  std::vector<mapper::PeerCloud> peer;  // the OctoMap peer gets the same best-range points
+  if (!a.peer_out.empty()) {
+    auto stereo = std::make_shared<mapper::StereoRanger>(dataset.rig, options.stereo);
+    options.ranger = [stereo, &peer, &model](const io::Dataset& d, std::size_t v) {
+      mapper::ViewRanges r = stereo->range_view(d, v);
+      for (auto& c : mapper::peer_clouds(r, model.max_range_m)) peer.push_back(std::move(c));
+      return r;
+    };
+  }
   mapper::MapStats stats;
   const DenseGrid<float> grid =
       mapper::build_map(dataset, views, model, options, progress_printer(), &stats);
   io::write_grid(a.out, grid);
+  if (!a.peer_out.empty()) {
+    const mapper::PeerMap pm = mapper::octomap_peer_map(dataset.grid, peer, model.max_range_m);
+    io::write_grid(a.peer_out, pm.grid);
+    std::printf(
+        "OctoMap peer: %zu points inserted in %.2f s (%.0f points/s); evidence %.2f s; "
+        "wrote %s\n",
+        pm.points, pm.insert_seconds, pm.points / std::max(pm.insert_seconds, 1e-9),
+        stats.evidence_seconds, a.peer_out.c_str());
+  }
   if (!a.save_model.empty()) mapper::save_sensor_model(a.save_model, model);
   print_summary(grid, stats);
   std::printf("wrote %s\n", a.out.c_str());

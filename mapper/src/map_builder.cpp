@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <chrono>
 #include <memory>
 #include <sstream>
 
@@ -40,6 +41,10 @@ std::vector<EvidenceRay> convert_rays(const DenseGrid<float>& grid, const ViewRa
   return rays;
 }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 bool is_view_id(const io::Dataset& dataset, const std::string& s) {
   return std::any_of(dataset.views.begin(), dataset.views.end(),
                      [&](const io::ViewRecord& v) { return v.id == s; });
@@ -56,11 +61,14 @@ MapStats& MapStats::operator+=(const MapStats& o) {
   rays_added += o.rays_added;
   rays_skipped += o.rays_skipped;
   cell_updates += o.cell_updates;
+  ranging_seconds += o.ranging_seconds;
+  evidence_seconds += o.evidence_seconds;
   return *this;
 }
 
 MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const Rig& rig,
                            const SensorModel& model, const MapOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
   const std::vector<EvidenceRay> rays =
       convert_rays(grid, view, ray_geometry(rig), model, options.prior_probe);
   MapStats stats;
@@ -80,6 +88,7 @@ MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const
       stats.cell_updates += buffer.size();
     }
   }
+  stats.evidence_seconds = seconds_since(start);
   return stats;
 }
 
@@ -119,7 +128,9 @@ DenseGrid<float> build_map(const io::Dataset& dataset, const std::vector<std::si
   DenseGrid<float> grid(dataset.grid, 0.0f);
   MapStats total;
   for (std::size_t n = 0; n < views.size(); ++n) {
+    const auto start = std::chrono::steady_clock::now();
     const ViewRanges ranges = ranger(dataset, views[n]);
+    total.ranging_seconds += seconds_since(start);
     total += add_view_evidence(grid, ranges, dataset.rig, model, options);
     if (progress) progress("map views", n + 1, views.size());
   }

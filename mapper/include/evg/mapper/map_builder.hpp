@@ -34,6 +34,8 @@ struct MapStats {
   std::size_t rays_added = 0;    ///< rays that put a cone into the grid
   std::size_t rays_skipped = 0;  ///< no valid curve, too far, or too unsure
   std::size_t cell_updates = 0;  ///< cell additions, summed over rays
+  double ranging_seconds = 0;    ///< wall time in the stereo front end [s]
+  double evidence_seconds = 0;   ///< wall time converting and adding evidence [s]
   MapStats& operator+=(const MapStats& o);
 };
 
