@@ -24,13 +24,14 @@ Image<T> read_any(const std::string& path, OIIO::TypeDesc type) {
 
 template <class T>
 void write_any(const std::string& path, const Image<T>& img, OIIO::TypeDesc type,
-               const char* compression) {
+               const char* compression, int png_level = -1) {
   if (img.empty()) throw IoError(path, "refusing to write an empty image");
   write_atomically(path, [&](const std::string& tmp) {
     auto out = OIIO::ImageOutput::create(tmp);
     if (!out) throw IoError(path, "no image writer for this extension: " + OIIO::geterror());
     OIIO::ImageSpec spec(img.width, img.height, img.channels, type);
     if (compression) spec.attribute("compression", compression);
+    if (png_level >= 0) spec.attribute("png:compressionLevel", png_level);
     spec.attribute("DateTime", "");  // else OpenEXR files get a timestamp: same image, same bytes
     if (!out->open(tmp, spec) || !out->write_image(type, img.data.data()) || !out->close())
       throw IoError(path, "cannot write image: " + out->geterror());
@@ -43,7 +44,9 @@ ImageU8 read_image_u8(const std::string& path) { return read_any<std::uint8_t>(p
 ImageF read_image_f32(const std::string& path) { return read_any<float>(path, OIIO::TypeDesc::FLOAT); }
 
 void write_png(const std::string& path, const ImageU8& image) {
-  write_any(path, image, OIIO::TypeDesc::UINT8, nullptr);
+  // zlib level 6 (the default) made PNG compression the largest cost of a simulation run;
+  // level 1 is several times faster for files about a fifth larger.
+  write_any(path, image, OIIO::TypeDesc::UINT8, nullptr, 1);
 }
 
 void write_exr(const std::string& path, const ImageF& image) {
