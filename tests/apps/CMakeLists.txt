@@ -1,0 +1,11 @@
+# Command-line tests: each *_test.cpp runs the built evgrid binary (path in EVG_EVGRID).
+file(GLOB EVG_APPS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(NOT TARGET evgrid)
+  return()
+endif()
+foreach(src ${EVG_APPS_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  evg_test(apps_${name} SOURCES ${src} LIBS evg::io evg::test_support)
+  target_compile_definitions(apps_${name} PRIVATE EVG_EVGRID="$<TARGET_FILE:evgrid>")
+  add_dependencies(apps_${name} evgrid)
+endforeach()
