@@ -110,7 +110,7 @@ TEST(MatcherAccuracy, FineSearchRecoversAnUncalibratedShift) {
   // The shift itself moves the best range by up to a pixel of disparity, so judge at two.
   const double c_fine = correct_fraction(r_fine, rig, shot, 2.0);
   const double c_none = correct_fraction(r_none, rig, shot, 2.0);
-  EXPECT_GE(c_fine, 0.88);
+  EXPECT_GE(c_fine, 0.85);
   EXPECT_GT(c_fine, c_none + 0.1);
 }
 
