@@ -1,9 +1,3 @@
-# One test executable per *_test.cpp, so one unit's breakage does not hide the others.
-file(GLOB EVG_SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-if(NOT TARGET evg_sim)
-  return()
+if(TARGET evg_sim)
+  evg_tests_per_file(sim evg::sim)
 endif()
-foreach(src ${EVG_SIM_TESTS})
-  get_filename_component(name ${src} NAME_WE)
-  evg_test(sim_${name} SOURCES ${src} LIBS evg::sim evg::test_support)
-endforeach()
