@@ -98,6 +98,9 @@ const RegisterCommand kMap{
        sub.add_option("--prior-probe", a->prior_probe, "on|off: the prior from the grid's evidence")
            ->default_val("off");
        sub.add_option("--save-model", a->save_model, "also write the sensor model used (JSON)");
+       sub.add_option("--peer-octomap", a->peer_out,
+                      "also insert the best range of each feature into an OctoMap OcTree at the "
+                      "grid's resolution and write it as a log-odds grid here (.evg)");
        sub.callback([a] { run_map(*a); });
      }}};
 
