@@ -11,18 +11,16 @@ namespace evg {
 /// Calls visit(cell, t_enter, t_exit) for each grid cell the segment from `from` to `to`
 /// crosses, in order; t is the distance from `from` [m]. visit returns false to stop early.
 /// Returns the number of cells visited.
-template <class Visit>
-int walk_segment(const GridSpec& spec, const Vec3& from, const Vec3& to, Visit&& visit) {
-  const Vec3 d = to - from;
-  const double length = d.norm();
-  if (!(length > 0)) return 0;
-  const Vec3 dir = d / length;
-  // Clip [0, length] to the grid box.
-  double t0 = 0.0, t1 = length;
+/// Clips the ray from + t dir (unit dir), t in [0, length], to the grid box: false if it
+/// misses, else the clipped [t0, t1].
+inline bool clip_segment_to_grid(const GridSpec& spec, const Vec3& from, const Vec3& dir,
+                                 double length, double& t0, double& t1) {
+  t0 = 0.0;
+  t1 = length;
   const Vec3 lo = spec.origin, hi = spec.max_corner();
   for (int a = 0; a < 3; ++a) {
     if (std::abs(dir[a]) < 1e-15) {
-      if (from[a] < lo[a] || from[a] >= hi[a]) return 0;
+      if (from[a] < lo[a] || from[a] >= hi[a]) return false;
       continue;
     }
     double ta = (lo[a] - from[a]) / dir[a], tb = (hi[a] - from[a]) / dir[a];
@@ -30,7 +28,17 @@ int walk_segment(const GridSpec& spec, const Vec3& from, const Vec3& to, Visit&&
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
   }
-  if (t0 >= t1) return 0;
+  return t0 < t1;
+}
+
+template <class Visit>
+int walk_segment(const GridSpec& spec, const Vec3& from, const Vec3& to, Visit&& visit) {
+  const Vec3 d = to - from;
+  const double length = d.norm();
+  if (!(length > 0)) return 0;
+  const Vec3 dir = d / length;
+  double t0, t1;
+  if (!clip_segment_to_grid(spec, from, dir, length, t0, t1)) return 0;
   const double s = spec.cell_size;
   const Vec3 start = from + dir * (t0 + 1e-9);
   CellIndex c = spec.cell_of(start);

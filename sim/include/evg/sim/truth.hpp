@@ -10,6 +10,7 @@
 
 #include "evg/core/camera.hpp"
 #include "evg/core/grid.hpp"
+#include "evg/core/grid_walk.hpp"
 #include "evg/core/image.hpp"
 #include "evg/core/progress.hpp"
 #include "evg/io/grid_io.hpp"
@@ -146,19 +147,8 @@ int walk_segment_linear(const GridSpec& spec, const Vec3& from, const Vec3& to, 
   const double length = d.norm();
   if (!(length > 0)) return 0;
   const Vec3 dir = d / length;
-  double t0 = 0.0, t1 = length;
-  const Vec3 lo = spec.origin, hi = spec.max_corner();
-  for (int a = 0; a < 3; ++a) {
-    if (std::abs(dir[a]) < 1e-15) {
-      if (from[a] < lo[a] || from[a] >= hi[a]) return 0;
-      continue;
-    }
-    double ta = (lo[a] - from[a]) / dir[a], tb = (hi[a] - from[a]) / dir[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  if (t0 >= t1) return 0;
+  double t0, t1;
+  if (!clip_segment_to_grid(spec, from, dir, length, t0, t1)) return 0;
   const double s = spec.cell_size;
   CellIndex c = spec.cell_of(from + dir * (t0 + 1e-9));
   for (int a = 0; a < 3; ++a) c[a] = std::clamp(c[a], 0, spec.dims[a] - 1);
