@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "evg/core/error.hpp"
+#include "evg/io/grid_io.hpp"
 #include "evg/io/image_io.hpp"
 #include "evg/mapper/colour.hpp"
 #include "evg/mapper/map_builder.hpp"
@@ -27,16 +28,9 @@ struct RenderArgs {
   double fps = 4.0;
 };
 
-/// "GRID.evg" -> "GRID.colour.evc"; any other name gets ".colour.evc" appended.
-std::string companion_of(const std::string& grid_path) {
-  const std::filesystem::path p(grid_path);  // docs/grid-format.md: a grid that carries colour
-  const std::string base = p.extension() == ".evg" ? p.stem().string() : p.filename().string();
-  return (p.parent_path() / (base + ".colour.evc")).string();
-}
-
 io::SparseColours colours_for(const RenderArgs& a, const DenseGrid<float>& grid) {
   if (a.dataset_dir.empty()) {
-    const std::string path = a.colours_path.empty() ? companion_of(a.grid_path) : a.colours_path;
+    const std::string path = a.colours_path.empty() ? io::colour_companion_path(a.grid_path) : a.colours_path;
     std::fprintf(stderr, "colours from %s\n", path.c_str());
     return io::read_colours(path);
   }

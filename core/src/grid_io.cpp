@@ -121,6 +121,11 @@ DenseGrid<std::uint8_t> read_grid_u8(const std::string& path) {
   return read_dense<std::uint8_t>(path, GridDType::kUInt8);
 }
 
+std::string colour_companion_path(const std::string& grid_path) {
+  const bool evg = grid_path.size() >= 4 && grid_path.compare(grid_path.size() - 4, 4, ".evg") == 0;
+  return (evg ? grid_path.substr(0, grid_path.size() - 4) : grid_path) + ".colour.evc";
+}
+
 void write_colours(const std::string& path, const SparseColours& c) {
   if (c.rgb.size() != c.cells.size() || (!c.variance.empty() && c.variance.size() != c.cells.size()))
     throw ShapeError(path + ": colour arrays of different lengths");

@@ -62,11 +62,6 @@ void ExportOptions::validate() const {
   if (!(colour_height_m > 0)) throw InputError("export", 0, "colour_height_m", "must be positive");
 }
 
-std::string colour_companion_path(const std::string& grid_path) {
-  const std::filesystem::path p(grid_path);
-  return (p.parent_path() / (p.stem().string() + ".colour.evc")).string();
-}
-
 std::array<std::uint8_t, 3> height_colour(double z, const ExportOptions& o) {
   const double h = std::clamp((z - o.floor_z) / o.colour_height_m, 0.0, 1.0);
   // Blue -> cyan -> green -> yellow -> red, piecewise linear.

@@ -18,17 +18,7 @@ void require_same_shape(const GridSpec& want, const std::string& want_what, cons
                      describe(want) + ")");
 }
 
-bool ends_with(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
 }  // namespace
-
-std::string colour_companion_path(const std::string& grid_path) {
-  const std::string stem =
-      ends_with(grid_path, ".evg") ? grid_path.substr(0, grid_path.size() - 4) : grid_path;
-  return stem + ".colour.evc";
-}
 
 ScoreInputs load_score_inputs(const std::string& grid_path, const std::string& dataset_dir,
                               const Thresholds& thresholds, const ProgressFn& progress) {

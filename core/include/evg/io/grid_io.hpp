@@ -35,6 +35,10 @@ struct SparseColours {
   std::vector<float> variance;                   ///< optional: per-cell colour variance
 };
 
+/// The colour companion of a grid file: `map.evg` -> `map.colour.evc`; a name without the
+/// `.evg` ending gets `.colour.evc` appended (docs/grid-format.md).
+[[nodiscard]] std::string colour_companion_path(const std::string& grid_path);
+
 void write_colours(const std::string& path, const SparseColours& colours);
 SparseColours read_colours(const std::string& path);
 

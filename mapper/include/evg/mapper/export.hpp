@@ -21,8 +21,8 @@ struct ExportOptions {
   void validate() const;
 };
 
-/// "DIR/map.evg" -> "DIR/map.colour.evc" (docs/grid-format.md).
-[[nodiscard]] std::string colour_companion_path(const std::string& grid_path);
+/// "DIR/map.evg" -> "DIR/map.colour.evc" (one rule, in evg::io).
+using io::colour_companion_path;
 
 /// Height-coded colour (blue at the floor through green to red at the top of the span).
 [[nodiscard]] std::array<std::uint8_t, 3> height_colour(double z, const ExportOptions& options);

@@ -11,9 +11,8 @@
 
 namespace evg::metrics {
 
-/// The colour companion of a grid file: `map.evg` -> `map.colour.evc` (a name without the
-/// `.evg` ending gets `.colour.evc` appended). docs/grid-format.md.
-[[nodiscard]] std::string colour_companion_path(const std::string& grid_path);
+/// The colour companion of a grid file (one rule, in evg::io).
+using io::colour_companion_path;
 
 struct ScoreInputs {
   std::string grid_path, dataset_dir;
