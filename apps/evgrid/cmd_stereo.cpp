@@ -88,6 +88,15 @@ void run_stereo(const StereoArgs& a) {
 void add_params(CLI::App& sub, StereoArgs& a) {
   mapper::StereoParams& p = a.params;
   sub.add_option("--max-features", p.max_features, "features per view")->capture_default_str();
+  sub.add_option("--variance-radius", p.variance_radius_px, "colour variance over a (2r+1)^2 box")
+      ->capture_default_str();
+  sub.add_option("--nms-radius", p.nms_radius_px, "a feature is the maximum of its (2r+1)^2 box")
+      ->capture_default_str();
+  sub.add_option("--min-variance", p.min_variance, "weakest feature [grey levels^2]")
+      ->capture_default_str();
+  sub.add_option("--spread-cell", p.spread_cell_px,
+                 "take maxima round-robin over cells of this size [px]; 0: strongest overall")
+      ->capture_default_str();
   sub.add_option("--window-area", p.window_area_px, "match window area [px]")
       ->capture_default_str();
   sub.add_option("--fine-radius", p.fine_radius_px, "fine search radius [px]")

@@ -43,7 +43,7 @@ void BM_MatchView10k(benchmark::State& state) {
   for (auto _ : state)
     benchmark::DoNotOptimize(match_features(b.view, b.ranger->setup(), b.points));
   state.counters["features"] = double(b.points.size());
-  state.SetLabel(window_ssd_isa());
+  state.SetLabel(window_dot_isa());
 }
 BENCHMARK(BM_MatchView10k)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <tuple>
+#include <utility>
 
 #include "evg/core/error.hpp"
 
@@ -82,6 +85,32 @@ bool is_local_max(const ImageF& var, int x, int y, int r) {
       if (before ? q >= v : q > v) return false;
     }
   return true;
+}
+
+// Strongest first; ties in camera and raster order (deterministic).
+bool stronger(const InterestPoint& a, const InterestPoint& b) {
+  if (a.variance != b.variance) return a.variance > b.variance;
+  if (a.slot != b.slot) return a.slot < b.slot;
+  return a.y != b.y ? a.y < b.y : a.x < b.x;
+}
+
+// From points sorted strongest first: every cell's strongest, then every cell's second, and
+// so on, each round strongest first. A budget then takes the best of every cell before the
+// second best of any, so textured regions cannot crowd out the rest of the view.
+std::vector<InterestPoint> round_robin_over_cells(const std::vector<InterestPoint>& sorted,
+                                                  int cell_px) {
+  std::map<std::tuple<int, int, int>, int> taken;  // per (slot, cell x, cell y)
+  std::vector<std::pair<int, std::size_t>> keyed;  // (round, rank overall)
+  keyed.reserve(sorted.size());
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    const InterestPoint& p = sorted[i];
+    keyed.emplace_back(taken[{p.slot, p.x / cell_px, p.y / cell_px}]++, i);
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<InterestPoint> out;
+  out.reserve(sorted.size());
+  for (const auto& k : keyed) out.push_back(sorted[k.second]);
+  return out;
 }
 
 }  // namespace
@@ -170,11 +199,8 @@ std::vector<InterestPoint> pick_interest_points(const std::vector<MatchImage>& i
             is_local_max(var, x, y, params.nms_radius_px))
           points.push_back({int(slot), x, y, var.at(x, y)});
   }
-  std::sort(points.begin(), points.end(), [](const InterestPoint& a, const InterestPoint& b) {
-    if (a.variance != b.variance) return a.variance > b.variance;
-    if (a.slot != b.slot) return a.slot < b.slot;
-    return a.y != b.y ? a.y < b.y : a.x < b.x;
-  });
+  std::sort(points.begin(), points.end(), stronger);
+  if (params.spread_cell_px > 0) points = round_robin_over_cells(points, params.spread_cell_px);
   if (points.size() > std::size_t(params.max_features)) points.resize(params.max_features);
   return points;
 }

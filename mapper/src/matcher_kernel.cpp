@@ -1,75 +1,162 @@
 #include "evg/mapper/matcher_kernel.hpp"
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #define EVG_HAVE_X86 1
 #endif
 
 namespace evg::mapper {
-
-float window_ssd_portable(const float* patch, const float* centre, const WindowSpan* spans,
-                          int span_count) {
-  // Four independent lanes so the compiler may vectorise without reassociating a sum.
-  float acc[4] = {0, 0, 0, 0};
-  for (int s = 0; s < span_count; ++s) {
-    const float* b = centre + spans[s].offset;
-    for (int k = 0; k < spans[s].floats; k += 4)
-      for (int l = 0; l < 4; ++l) {
-        const float d = patch[k + l] - b[k + l];
-        acc[l] += d * d;
-      }
-    patch += spans[s].floats;
-  }
-  return (acc[0] + acc[1]) + (acc[2] + acc[3]);
-}
-
-#ifdef EVG_HAVE_X86
 namespace {
 
-__attribute__((target("avx2,fma"))) float window_ssd_avx2(const float* patch, const float* centre,
-                                                          const WindowSpan* spans, int span_count) {
-  __m256 acc = _mm256_setzero_ps();
-  __m128 acc4 = _mm_setzero_ps();
+constexpr int kLanes = 16;
+
+int lanes_for(int values) { return (values + kLanes - 1) / kLanes * kLanes; }
+
+#ifdef EVG_HAVE_X86
+__attribute__((target("avx2"))) __m256i widen_add(__m256i acc64, __m256i acc32) {
+  const __m256i lo = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(acc32));
+  const __m256i hi = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(acc32, 1));
+  return _mm256_add_epi64(acc64, _mm256_add_epi64(lo, hi));
+}
+
+__attribute__((target("avx2"))) std::int64_t window_dot_avx2(const std::int16_t* patch,
+                                                             const std::int16_t* centre,
+                                                             const PackedSpan* spans,
+                                                             int span_count) {
+  // A madd lane holds two products of at most (255 * 16)^2 each: 32 vectors fit in int32.
+  __m256i acc32 = _mm256_setzero_si256(), acc64 = _mm256_setzero_si256();
+  int pending = 0;
   for (int s = 0; s < span_count; ++s) {
-    const float* b = centre + spans[s].offset;
-    const int n = spans[s].floats;
-    int k = 0;
-    for (; k + 8 <= n; k += 8) {
-      const __m256 d = _mm256_sub_ps(_mm256_loadu_ps(patch + k), _mm256_loadu_ps(b + k));
-      acc = _mm256_fmadd_ps(d, d, acc);
+    const std::int16_t* b = centre + spans[s].offset;
+    const int lanes = lanes_for(spans[s].values);
+    for (int k = 0; k < lanes; k += kLanes) {
+      const __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(patch + k));
+      const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(b + k));
+      acc32 = _mm256_add_epi32(acc32, _mm256_madd_epi16(p, x));
     }
-    if (k < n) {  // one RGBX pixel left
-      const __m128 d = _mm_sub_ps(_mm_loadu_ps(patch + k), _mm_loadu_ps(b + k));
-      acc4 = _mm_fmadd_ps(d, d, acc4);
-    }
-    patch += n;
+    patch += lanes;
+    pending += lanes / kLanes;
+    if (pending >= 32) acc64 = widen_add(acc64, acc32), acc32 = _mm256_setzero_si256(), pending = 0;
   }
-  const __m128 sum4 =
-      _mm_add_ps(_mm_add_ps(_mm256_castps256_ps128(acc), _mm256_extractf128_ps(acc, 1)), acc4);
-  const __m128 pair = _mm_add_ps(sum4, _mm_movehl_ps(sum4, sum4));
-  return _mm_cvtss_f32(_mm_add_ss(pair, _mm_shuffle_ps(pair, pair, 1)));
+  acc64 = widen_add(acc64, acc32);
+  alignas(32) std::int64_t out[4];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(out), acc64);
+  return (out[0] + out[1]) + (out[2] + out[3]);
 }
 
 bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const bool has = __builtin_cpu_supports("avx2");
   return has;
 }
+#endif
 
 }  // namespace
-#endif
 
-float window_ssd(const float* patch, const float* centre, const WindowSpan* spans, int span_count) {
-#ifdef EVG_HAVE_X86
-  if (cpu_has_avx2()) return window_ssd_avx2(patch, centre, spans, span_count);
-#endif
-  return window_ssd_portable(patch, centre, spans, span_count);
+PackedImage pack_image(const MatchImage& image) {
+  PackedImage out;
+  out.width = image.width;
+  out.height = image.height;
+  out.channels = image.channels;
+  out.data.assign(std::size_t(out.stride()) * out.height + PackedImage::kSlack, 0);
+  tbb::parallel_for(0, image.height, [&](int y) {
+    std::int16_t* row = out.data.data() + std::ptrdiff_t(y) * out.stride();
+    for (int x = 0; x < image.width; ++x) {
+      const float* px = image.at(x, y);
+      for (int c = 0; c < image.channels; ++c)
+        row[x * image.channels + c] =
+            std::int16_t(std::lround(std::clamp(px[c], 0.0f, 255.0f) * kFixedPerGrey));
+    }
+  });
+  return out;
 }
 
-const char* window_ssd_isa() {
+int patch_lanes(const std::vector<PackedSpan>& spans) {
+  int n = 0;
+  for (const PackedSpan& s : spans) n += lanes_for(s.values);
+  return n;
+}
+
+void gather_patch(const std::int16_t* centre, const std::vector<PackedSpan>& spans,
+                  std::vector<std::int16_t>* patch) {
+  patch->assign(std::size_t(patch_lanes(spans)), 0);
+  std::int16_t* out = patch->data();
+  for (const PackedSpan& s : spans) {
+    std::copy(centre + s.offset, centre + s.offset + s.values, out);
+    out += lanes_for(s.values);
+  }
+}
+
+std::int64_t window_dot_portable(const std::int16_t* patch, const std::int16_t* centre,
+                                 const PackedSpan* spans, int span_count) {
+  std::int64_t sum = 0;
+  for (int s = 0; s < span_count; ++s) {
+    const std::int16_t* b = centre + spans[s].offset;
+    for (int k = 0; k < spans[s].values; ++k) sum += std::int32_t(patch[k]) * b[k];
+    patch += lanes_for(spans[s].values);
+  }
+  return sum;
+}
+
+std::int64_t window_dot(const std::int16_t* patch, const std::int16_t* centre,
+                        const PackedSpan* spans, int span_count) {
+#ifdef EVG_HAVE_X86
+  if (cpu_has_avx2()) return window_dot_avx2(patch, centre, spans, span_count);
+#endif
+  return window_dot_portable(patch, centre, spans, span_count);
+}
+
+const char* window_dot_isa() {
 #ifdef EVG_HAVE_X86
   if (cpu_has_avx2()) return "avx2";
 #endif
   return "portable";
+}
+
+std::vector<PackedSpan> packed_spans(const MatchWindow& window, const PackedImage& image) {
+  std::vector<PackedSpan> spans;
+  for (const WindowRun& r : window.runs)
+    spans.push_back({r.dy * image.stride() + std::ptrdiff_t(r.dx0) * image.channels,
+                     r.length * image.channels});
+  return spans;
+}
+
+std::vector<WindowStats> window_stats(const PackedImage& image, const MatchWindow& window) {
+  const int w = image.width, h = image.height, r = window.radius, nc = image.channels;
+  // Per row, prefix sums over x of (sum of squares, value per channel): 4 per entry.
+  std::vector<std::int64_t> prefix(std::size_t(h) * (w + 1) * 4, 0);
+  tbb::parallel_for(0, h, [&](int y) {
+    std::int64_t* p = prefix.data() + std::size_t(y) * (w + 1) * 4;
+    const std::int16_t* px = image.at(0, y);
+    for (int x = 0; x < w; ++x, px += nc) {
+      std::int64_t* next = p + 4 * (x + 1);
+      const std::int64_t* prev = p + 4 * x;
+      next[0] = prev[0];
+      for (int c = 0; c < 3; ++c) next[1 + c] = prev[1 + c] + (c < nc ? px[c] : 0);
+      for (int c = 0; c < nc; ++c) next[0] += std::int64_t(px[c]) * px[c];
+    }
+  });
+  std::vector<WindowStats> stats(std::size_t(w) * h);
+  const double to_mean = 1.0 / (double(window.area) * kFixedPerGrey);
+  tbb::parallel_for(r, std::max(r, h - r), [&](int y) {
+    for (int x = r; x < w - r; ++x) {
+      std::int64_t sum[4] = {0, 0, 0, 0};
+      for (const WindowRun& run : window.runs) {
+        const std::int64_t* p = prefix.data() + std::size_t(y + run.dy) * (w + 1) * 4;
+        const std::int64_t* hi = p + 4 * (x + run.dx0 + run.length);
+        const std::int64_t* lo = p + 4 * (x + run.dx0);
+        for (int k = 0; k < 4; ++k) sum[k] += hi[k] - lo[k];
+      }
+      WindowStats& s = stats[std::size_t(y) * w + x];
+      s.energy = sum[0];
+      for (int c = 0; c < 3; ++c) s.mean[c] = float(double(sum[1 + c]) * to_mean);
+    }
+  });
+  return stats;
 }
 
 }  // namespace evg::mapper

@@ -6,6 +6,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
+#include "evg/mapper/matcher_kernel.hpp"
 
 namespace evg::mapper {
 namespace {
@@ -23,6 +24,12 @@ std::vector<int> used_cameras(const Rig& rig, const StereoParams& params) {
   return cams;
 }
 
+// Rounds to the matcher's fixed-point resolution (1/16 grey level), so that the fast matcher's
+// integer SSD is exact on the very images the reference matcher and the means read.
+void quantise(MatchImage& image) {
+  for (float& v : image.data) v = std::round(v * kFixedPerGrey) * (1.0f / kFixedPerGrey);
+}
+
 }  // namespace
 
 void StereoParams::validate(const std::string& where) const {
@@ -31,6 +38,7 @@ void StereoParams::validate(const std::string& where) const {
   if (variance_radius_px < 1 || variance_radius_px > 10) bad("variance_radius_px", "must be 1..10");
   if (nms_radius_px < 0 || nms_radius_px > 20) bad("nms_radius_px", "must be in 0..20");
   if (!(min_variance >= 0) || !std::isfinite(min_variance)) bad("min_variance", "must be >= 0");
+  if (spread_cell_px < 0 || spread_cell_px > 1000) bad("spread_cell_px", "must be in 0..1000");
   if (!(window_area_px >= 1 && window_area_px <= 1600)) bad("window_area_px", "must be 1..1600");
   if (!(mean_clip >= 0 && mean_clip <= 255)) bad("mean_clip", "must be in 0..255 grey levels");
   if (fine_radius_px < 0 || fine_radius_px > 8) bad("fine_radius_px", "must be in 0..8");
@@ -62,6 +70,7 @@ MatchView StereoRanger::prepare(const std::vector<ImageU8>& raw, const Pose& T_w
     view.T_world_camera.push_back(ideal.T_world_camera(T_world_rig, cam));
     view.images.push_back(
         rectifier_.rectify(cam, raw[cam], setup_.border_px(), setup_.params.colour));
+    quantise(view.images.back());
     view.means.push_back(window_means(view.images.back(), setup_.window));
   }
   return view;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "evg/core/error.hpp"
 #include "evg/mapper/interest.hpp"
 #include "evg/mapper/stereo_synthetic.hpp"
 
@@ -103,6 +104,35 @@ TEST(Interest, MaximaOfVarianceWithSuppression) {
   // Pixels the camera does not own give no features.
   s.owner[0] = Image<std::uint8_t>(60, 40, 1, kNoOwner);
   EXPECT_TRUE(pick_interest_points({img}, s, p, 5).empty());
+}
+
+// Strong dots crowd the left half, faint ones the right: the strongest-overall budget takes
+// only strong ones; round-robin over cells takes every cell's best before any second best.
+TEST(Interest, SpreadCellsTakeEveryCellsStrongestFirst) {
+  MatchImage img(96, 32, 4, 3);
+  for (int y = 8; y < 32; y += 8)
+    for (int x = 8; x < 96; x += 8)
+      for (int c = 0; c < 3; ++c) img.at(x, y)[c] = x < 48 ? 200.0f + x : 40.0f + x;
+  SectorMaps s;
+  s.cameras = {0};
+  s.owner.emplace_back(96, 32, 1, std::uint8_t(0));
+  StereoParams p;
+  p.max_features = 8;
+  const auto strongest = pick_interest_points({img}, s, p, 5);
+  ASSERT_EQ(strongest.size(), 8u);
+  for (const auto& pt : strongest) EXPECT_LT(pt.x, 48);
+  p.spread_cell_px = 48;  // two cells: left and right halves
+  const auto spread = pick_interest_points({img}, s, p, 5);
+  ASSERT_EQ(spread.size(), 8u);
+  int right = 0;
+  for (const auto& pt : spread) right += pt.x >= 48;
+  EXPECT_EQ(right, 4);
+  EXPECT_LT(spread[0].x, 48);  // round one: the left cell's best (stronger), then the right's
+  EXPECT_GE(spread[1].x, 48);
+  EXPECT_EQ(spread[0].x, strongest[0].x);
+  EXPECT_EQ(spread[0].y, strongest[0].y);
+  p.spread_cell_px = -1;
+  EXPECT_THROW(p.validate(), InputError);
 }
 
 }  // namespace

@@ -74,21 +74,51 @@ TEST_F(FastVsReference, Ablations) {
   expect_same_curves(p, shot, rig);
 }
 
-TEST(WindowKernel, VectorisedEqualsPortable) {
-  std::vector<float> image(4 * 40 * 40), patch;
-  for (std::size_t i = 0; i < image.size(); ++i) image[i] = float((i * 7919) % 256);
-  const std::vector<WindowSpan> spans = {{-4 * 40 * 4 - 8, 20}, {0, 36}, {40 * 4 - 12, 28}};
-  for (const auto& s : spans)
-    for (int k = 0; k < s.floats; ++k) patch.push_back(float((k * 31) % 200));
-  const float* centre = image.data() + 4 * (20 * 40 + 20);
-  const float fast = window_ssd(patch.data(), centre, spans.data(), int(spans.size()));
-  const float plain = window_ssd_portable(patch.data(), centre, spans.data(), int(spans.size()));
-  double exact = 0;
-  const float* a = patch.data();
-  for (const auto& s : spans)
-    for (int k = 0; k < s.floats; ++k, ++a) exact += std::pow(*a - centre[s.offset + k], 2);
-  EXPECT_NEAR(fast, exact, 1e-5 * exact);
-  EXPECT_NEAR(plain, exact, 1e-5 * exact);
+// Full-range fixed-point values (0 and 255 grey included) in an image whose windows touch its
+// right edge, so the 16-lane loads run into the slack past the last pixel.
+TEST(WindowKernel, VectorisedEqualsPortableAndExact) {
+  for (const bool round : {true, false}) {
+    MatchImage img(23, 17, 0, 3);
+    for (std::size_t i = 0; i < img.data.size(); ++i)
+      img.data[i] = (i % 4 == 3) ? 0.0f : float((i * 7919) % 4081) / kFixedPerGrey;
+    img.at(20, 12)[0] = 255.0f, img.at(19, 12)[1] = 0.0f;
+    const PackedImage packed = pack_image(img);
+    const MatchWindow window = MatchWindow::make(65, round);
+    const auto spans = packed_spans(window, packed);
+    std::vector<std::int16_t> patch;
+    gather_patch(packed.at(5, 5), spans, &patch);
+    ASSERT_EQ(int(patch.size()), patch_lanes(spans));
+    const int cx = packed.width - 1 - window.radius, cy = packed.height - 1 - window.radius;
+    std::int64_t exact = 0, energy = 0, sum_g = 0;
+    for (const WindowRun& r : window.runs)
+      for (int dx = r.dx0; dx < r.dx0 + r.length; ++dx)
+        for (int c = 0; c < 3; ++c) {
+          const auto a = std::int64_t(std::lround(img.at(5 + dx, 5 + r.dy)[c] * kFixedPerGrey));
+          const auto b = std::int64_t(std::lround(img.at(cx + dx, cy + r.dy)[c] * kFixedPerGrey));
+          exact += a * b, energy += b * b, sum_g += c == 1 ? b : 0;
+        }
+    const std::int16_t* centre = packed.at(cx, cy);
+    EXPECT_EQ(window_dot(patch.data(), centre, spans.data(), int(spans.size())), exact);
+    EXPECT_EQ(window_dot_portable(patch.data(), centre, spans.data(), int(spans.size())), exact);
+    const auto stats = window_stats(packed, window);
+    const WindowStats& s = stats[std::size_t(cy) * packed.width + cx];
+    EXPECT_EQ(s.energy, energy);
+    EXPECT_FLOAT_EQ(s.mean[1], float(sum_g) / (window.area * kFixedPerGrey));
+    EXPECT_EQ(stats[0].energy, 0);  // the window would leave the image
+  }
+}
+
+// Products of 4080 * 4080 summed over a large window overflow int32 lanes unless widened.
+TEST(WindowKernel, LargeBrightWindowDoesNotOverflow) {
+  MatchImage img(80, 80, 0, 3);
+  for (float& v : img.data) v = 255.0f;
+  const PackedImage packed = pack_image(img);
+  const MatchWindow window = MatchWindow::make(1600, true);
+  const auto spans = packed_spans(window, packed);
+  std::vector<std::int16_t> patch;
+  gather_patch(packed.at(40, 40), spans, &patch);
+  const std::int64_t expected = std::int64_t(window.area) * 3 * 4080 * 4080;
+  EXPECT_EQ(window_dot(patch.data(), packed.at(40, 40), spans.data(), int(spans.size())), expected);
 }
 
 TEST(MatchWindow, RoundAndSquareAreas) {

@@ -43,7 +43,8 @@ struct InterestPoint {
 };
 
 /// Up to params.max_features strict local maxima of colour variance over all cameras, each on
-/// a pixel its camera owns and at least `margin_px` inside the image; strongest first.
+/// a pixel its camera owns and at least `margin_px` inside the image; strongest first, or with
+/// params.spread_cell_px, round-robin over cells (each cell's strongest first).
 [[nodiscard]] std::vector<InterestPoint> pick_interest_points(const std::vector<MatchImage>& images,
                                                               const SectorMaps& sectors,
                                                               const StereoParams& params,

@@ -11,6 +11,9 @@ struct StereoParams {
   int variance_radius_px = 2;  ///< colour variance over a (2r+1)^2 box [px]
   int nms_radius_px = 2;       ///< a feature is the maximum of its (2r+1)^2 box [px]
   double min_variance = 2.0;   ///< bland pixels below this are never features [grey levels^2]
+  int spread_cell_px = 0;      ///< > 0: take maxima round-robin over cells of this size, strongest
+                               ///< first in each, so features spread over the view [px];
+                               ///< 0: the strongest over the whole view
   // Match window and cost.
   double window_area_px = 65.0;  ///< match window area [px]
   bool round_window = true;      ///< false: a square window of about the same area (ablation)
