@@ -1,4 +1,5 @@
 // evgrid learn: tune the sensor model by colour variance (Two Thresholds), resumably.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,7 +18,8 @@ namespace evg::app {
 namespace {
 
 struct LearnArgs {
-  std::string dataset_dir, out, views, start_model, checkpoint, ranges, curve, params;
+  std::string dataset_dir, out, views, start_model, checkpoint, ranges, stereo_ranges, curve,
+      params;
   std::string algorithm = "bobyqa";
   int max_evals = 80, stride = 2;
   double unknown_penalty = 200.0, miss_penalty = 200.0;
@@ -34,6 +36,24 @@ std::vector<std::string> split(const std::string& list) {
   std::stringstream ss(list);
   for (std::string item; std::getline(ss, item, ',');)
     if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+/// The learning views' ranges out of an `evgrid stereo` file, in learning order.
+std::vector<mapper::ViewRanges> ranges_from_stereo_file(const io::Dataset& ds,
+                                                        const std::vector<std::size_t>& views,
+                                                        const std::string& path) {
+  mapper::RangesFile file = mapper::read_ranges(path);
+  std::vector<mapper::ViewRanges> out;
+  for (std::size_t v : views) {
+    const std::string& id = ds.views[v].id;
+    auto it = std::find_if(file.views.begin(), file.views.end(),
+                           [&](const mapper::ViewRanges& r) { return r.view_id == id; });
+    if (it == file.views.end())
+      throw InputError(path, 0, "--stereo-ranges", "holds no ranges of view '" + id + "'");
+    out.push_back(std::move(*it));
+  }
+  std::fprintf(stderr, "ranges of %zu views from %s\n", out.size(), path.c_str());
   return out;
 }
 
@@ -83,10 +103,10 @@ void print_evaluation(const mapper::LearnEvaluation& e, std::size_t i, bool resu
   const mapper::Criterion& c = e.criterion;
   std::fprintf(stderr,
                "eval %3zu/%d  score %8.2f  best %8.2f  (lean %.1f, fat %.1f grey^2, unknown "
-               "%.1f%%, miss %.1f%%)  %.1f s%s\n",
+               "%.1f%%, miss %.1f%%)  %.1f s (map %.1f, colour %.1f)%s\n",
                i + 1, max, c.score, best, c.upper_variance, c.lower_variance,
-               100 * c.unknown_fraction, 100 * c.miss_fraction, c.seconds,
-               resumed ? "  [resumed]" : "");
+               100 * c.unknown_fraction, 100 * c.miss_fraction, c.seconds, c.map_seconds,
+               c.colour_seconds, resumed ? "  [resumed]" : "");
 }
 
 void run_learn(const LearnArgs& a) {
@@ -100,7 +120,10 @@ void run_learn(const LearnArgs& a) {
   data.spec = ds.grid;
   data.rig = ds.rig;
   data.ranges =
-      learning_ranges(ds, views, a.ranges.empty() ? beside(a.out, ".ranges") : a.ranges, a.resume);
+      !a.stereo_ranges.empty()
+          ? ranges_from_stereo_file(ds, views, a.stereo_ranges)
+          : learning_ranges(ds, views, a.ranges.empty() ? beside(a.out, ".ranges") : a.ranges,
+                            a.resume);
   mapper::ColourSourceSelection sel;
   sel.include_overhead = !a.no_overhead;
   for (std::size_t v : views) sel.view_ids.push_back(ds.views[v].id);
@@ -143,6 +166,8 @@ void setup(CLI::App& sub) {
   sub.add_option("--algorithm", a->algorithm, "bobyqa, sbplx or neldermead");
   sub.add_option("--checkpoint", a->checkpoint, "default: OUT's .checkpoint.json");
   sub.add_option("--ranges", a->ranges, "stereo cache, default: OUT's .ranges");
+  sub.add_option("--stereo-ranges", a->stereo_ranges,
+                 "take the learning views' ranges from an `evgrid stereo` file (.evr)");
   sub.add_option("--curve", a->curve, "learning curve PNG, default: OUT's .curve.png");
   sub.add_option("--stride", a->stride, "colour from every n-th pixel");
   sub.add_option("--unknown-penalty", a->unknown_penalty, "grey^2 per fraction unknown");

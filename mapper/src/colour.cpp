@@ -21,15 +21,15 @@ struct Observation {
   std::array<float, 3> rgb;
 };
 
-/// Per-image mean colour of each cell that won pixels, in first-touch order.
-std::vector<Observation> observations_of(const ImageU8& image,
+/// Per-image mean colour of each cell that won sampled pixels, in first-touch order.
+std::vector<Observation> observations_of(const ImageU8& image, const detail::PixelSamples& samples,
                                          const std::vector<std::int32_t>& winners,
                                          std::vector<std::int32_t>& slot_to_obs) {
   std::vector<Observation> obs;
   std::vector<std::uint32_t> pixels;
   const int ch = image.channels;
-  for (std::size_t p = 0; p < winners.size(); ++p) {
-    const std::int32_t slot = winners[p];
+  for (std::size_t n = 0; n < winners.size(); ++n) {
+    const std::int32_t slot = winners[n];
     if (slot < 0) continue;
     std::int32_t& o = slot_to_obs[slot];
     if (o < 0) {
@@ -37,7 +37,7 @@ std::vector<Observation> observations_of(const ImageU8& image,
       obs.push_back({slot, {0, 0, 0}});
       pixels.push_back(0);
     }
-    const std::uint8_t* px = image.data.data() + p * ch;
+    const std::uint8_t* px = &image.at(samples.u(n), samples.v(n));
     for (int c = 0; c < 3; ++c) obs[o].rgb[c] += px[ch == 3 ? c : 0];
     ++pixels[o];
   }
@@ -131,32 +131,54 @@ void check_sources(const std::vector<ColourSource>& sources) {
 void paint_all(const std::vector<ColourSource>& sources, const ColourOptions& options,
                const WinnerFn& winner_fn, CellColours& colours, const ProgressFn& progress) {
   colours.stats.assign(colours.cells.size(), CellColourStats{});
-  tbb::enumerable_thread_specific<std::vector<std::int32_t>> scratch(
-      [&] { return std::vector<std::int32_t>(colours.cells.size(), -1); });
-  const int stride = options.pixel_stride;
+  struct Scratch {
+    std::vector<std::int32_t> slot_to_obs, winners;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch([&] {
+    return Scratch{std::vector<std::int32_t>(colours.cells.size(), -1), {}};
+  });
   for (std::size_t first = 0; first < sources.size(); first += kImagesPerChunk) {
     const std::size_t n = std::min(kImagesPerChunk, sources.size() - first);
     std::vector<std::vector<Observation>> chunk(n);
-    std::vector<std::size_t> hits(n, 0);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t c) {
-      const ColourSource& src = sources[first + c];
-      if (skipped(src, options)) return;
-      std::vector<std::int32_t> winners(std::size_t(src.image.width) * src.image.height, -1);
-      winner_fn(first + c, winners);
-      hits[c] = std::size_t(
-          std::count_if(winners.begin(), winners.end(), [](std::int32_t w) { return w >= 0; }));
-      chunk[c] = observations_of(src.image, winners, scratch.local());
-    });
+    std::vector<std::size_t> hits(n, 0), rays(n, 0);
+    tbb::parallel_for(
+        std::size_t(0), n,
+        [&](std::size_t c) {
+          const ColourSource& src = sources[first + c];
+          if (skipped(src, options)) return;
+          const PixelSamples samples(src.camera, options.pixel_stride);
+          Scratch& s = scratch.local();
+          s.winners.assign(samples.size(), -1);
+          winner_fn(first + c, s.winners);
+          rays[c] = samples.size();
+          hits[c] = std::size_t(std::count_if(s.winners.begin(), s.winners.end(),
+                                              [](std::int32_t w) { return w >= 0; }));
+          chunk[c] = observations_of(src.image, samples, s.winners, s.slot_to_obs);
+        },
+        tbb::simple_partitioner());  // one image per task: images differ widely in cost
     for (std::size_t c = 0; c < n; ++c) {
-      const ColourSource& src = sources[first + c];
-      if (skipped(src, options)) continue;
-      colours.rays += std::size_t((src.image.width + stride - 1) / stride) *
-                      std::size_t((src.image.height + stride - 1) / stride);
+      colours.rays += rays[c];
       colours.rays_hit += hits[c];
       for (const Observation& o : chunk[c]) colours.stats[o.slot].add(o.rgb);
     }
     if (progress) progress("colour", first + n, sources.size());
   }
+}
+
+CellSlots::CellSlots(const GridSpec& spec, const std::vector<std::uint32_t>& cells)
+    : cells_(cells), row_length_(std::uint32_t(spec.dims.x())) {
+  const std::size_t rows = std::size_t(spec.dims.y()) * std::size_t(spec.dims.z());
+  row_begin_.assign(rows + 1, std::uint32_t(cells.size()));
+  for (std::size_t n = cells.size(); n-- > 0;)
+    row_begin_[cells[n] / row_length_] = std::uint32_t(n);
+  for (std::size_t r = rows; r-- > 0;) row_begin_[r] = std::min(row_begin_[r], row_begin_[r + 1]);
+}
+
+std::int32_t CellSlots::operator()(std::uint32_t linear) const {
+  const std::uint32_t row = linear / row_length_;
+  const auto b = cells_.begin() + row_begin_[row], e = cells_.begin() + row_begin_[row + 1];
+  const auto it = std::lower_bound(b, e, linear);
+  return (it != e && *it == linear) ? std::int32_t(it - cells_.begin()) : -1;
 }
 
 }  // namespace detail

@@ -30,19 +30,16 @@ CellColours project_colours_reference(const DenseGrid<float>& log_odds,
   CellColours out;
   out.spec = log_odds.spec();
   out.cells = exposed_opaque_cells(log_odds, options.opaque_above, &out.opaque_cells);
-  const int stride = options.pixel_stride;
   detail::paint_all(sources, options,
                     [&](std::size_t s, std::vector<std::int32_t>& winners) {
                       const ColourSource& src = sources[s];
+                      const detail::PixelSamples samples(src.camera, options.pixel_stride);
                       const Vec3 origin = src.T_world_camera.translation();
-                      for (int v = 0; v < src.camera.height; v += stride) {
-                        for (int u = 0; u < src.camera.width; u += stride) {
-                          const Vec3 dir = src.T_world_camera.linear() * src.camera.ray(Vec2(u, v));
-                          const std::int64_t hit = first_opaque(log_odds, origin, dir, options);
-                          if (hit >= 0)
-                            winners[std::size_t(v) * src.camera.width + u] =
-                                std::int32_t(out.find(std::uint32_t(hit)));
-                        }
+                      for (std::size_t n = 0; n < samples.size(); ++n) {
+                        const Vec3 dir = src.T_world_camera.linear() *
+                                         src.camera.ray(Vec2(samples.u(n), samples.v(n)));
+                        const std::int64_t hit = first_opaque(log_odds, origin, dir, options);
+                        if (hit >= 0) winners[n] = std::int32_t(out.find(std::uint32_t(hit)));
                       }
                     },
                     out, {});

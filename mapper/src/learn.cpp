@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -30,6 +31,25 @@ double unknown_fraction(const DenseGrid<float>& grid, const Thresholds& t) {
         return Counts{a.first + b.first, a.second + b.second};
       });
   return c.first ? double(c.second) / double(c.first) : 1.0;
+}
+
+/// build_map_from_ranges into a reused grid: a fresh 128 MiB grid costs more in page faults
+/// (about 0.4 s CPU) than clearing one.
+const DenseGrid<float>& map_into(std::optional<DenseGrid<float>>& grid, const LearnData& data,
+                                 const SensorModel& model, const LearnOptions& options) {
+  MapOptions map_options;
+  map_options.prior_probe = options.prior_probe;
+  if (!grid || grid->spec() != data.spec) {
+    grid.reset();
+    grid = build_map_from_ranges(data.spec, data.rig, data.ranges, model, map_options);
+    return *grid;
+  }
+  model.validate();
+  map_options.validate();
+  std::fill(grid->values().begin(), grid->values().end(), 0.0f);
+  for (const ViewRanges& view : data.ranges)
+    (void)add_view_evidence(*grid, view, data.rig, model, map_options);
+  return *grid;
 }
 
 }  // namespace
@@ -80,12 +100,13 @@ void LearnOptions::validate() const {
 }
 
 Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
-                             const LearnOptions& options) {
+                             const LearnOptions& options,
+                             std::optional<DenseGrid<float>>* workspace) {
   const auto start = std::chrono::steady_clock::now();
-  MapOptions map_options;
-  map_options.prior_probe = options.prior_probe;
-  const DenseGrid<float> grid =
-      build_map_from_ranges(data.spec, data.rig, data.ranges, model, map_options);
+  std::optional<DenseGrid<float>> own;
+  std::optional<DenseGrid<float>>& slot = workspace ? *workspace : own;
+  const DenseGrid<float>& grid = map_into(slot, data, model, options);
+  const auto mapped = std::chrono::steady_clock::now();
   ColourOptions lean;
   lean.pixel_stride = options.pixel_stride;
   lean.opaque_above = options.thresholds.occupied;
@@ -95,6 +116,7 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
   fat.include_overhead = false;
   const ColourScore upper = score_colours(project_colours(grid, data.sources, lean));
   const ColourScore lower = score_colours(project_colours(grid, data.sources, fat));
+  const auto coloured = std::chrono::steady_clock::now();
   Criterion c;
   c.upper_variance = upper.mean_variance;
   c.lower_variance = lower.mean_variance;
@@ -102,7 +124,10 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
   c.miss_fraction = 1.0 - 0.5 * (upper.hit_fraction + lower.hit_fraction);
   c.score = 0.5 * (c.upper_variance + c.lower_variance) +
             options.unknown_penalty * c.unknown_fraction + options.miss_penalty * c.miss_fraction;
-  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  using Seconds = std::chrono::duration<double>;
+  c.seconds = Seconds(std::chrono::steady_clock::now() - start).count();
+  c.map_seconds = Seconds(mapped - start).count();
+  c.colour_seconds = Seconds(coloured - mapped).count();
   return c;
 }
 

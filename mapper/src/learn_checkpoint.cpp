@@ -18,7 +18,9 @@ nlohmann::json criterion_json(const Criterion& c) {
           {"lower_variance", c.lower_variance},
           {"unknown_fraction", c.unknown_fraction},
           {"miss_fraction", c.miss_fraction},
-          {"seconds", c.seconds}};
+          {"seconds", c.seconds},
+          {"map_seconds", c.map_seconds},
+          {"colour_seconds", c.colour_seconds}};
 }
 
 double number(const nlohmann::json& j, const char* key, const std::string& path) {
@@ -42,6 +44,9 @@ LearnEvaluation evaluation_of(const nlohmann::json& e, std::size_t n, const std:
   c.unknown_fraction = number(e, "unknown_fraction", path);
   c.miss_fraction = number(e, "miss_fraction", path);
   c.seconds = number(e, "seconds", path);
+  // Timing parts came later: optional, so earlier checkpoints still resume.
+  if (e.contains("map_seconds")) c.map_seconds = number(e, "map_seconds", path);
+  if (e.contains("colour_seconds")) c.colour_seconds = number(e, "colour_seconds", path);
   return out;
 }
 

@@ -6,6 +6,7 @@
 // unknown and for rays that meet no cell. NLopt (derivative-free, bounded) proposes the models;
 // every evaluation is checkpointed so a stopped run resumes where it was.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,11 +63,15 @@ struct Criterion {
   double unknown_fraction = 0;  ///< touched cells (evidence != 0) left between the thresholds
   double miss_fraction = 0;     ///< mean over both grids of rays that met no cell
   double seconds = 0;           ///< wall time of the evaluation [s]
+  double map_seconds = 0;       ///< of which mapping (evidence) [s]
+  double colour_seconds = 0;    ///< of which colouring both grids [s]
 };
 
-/// Maps and colours one model (the unit learning repeats).
+/// Maps and colours one model (the unit learning repeats). With `workspace`, the grid is built
+/// in it and kept there for the next evaluation (same result, no new 128 MiB allocation).
 [[nodiscard]] Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
-                                           const LearnOptions& options);
+                                           const LearnOptions& options,
+                                           std::optional<DenseGrid<float>>* workspace = nullptr);
 
 /// One evaluated point, as the checkpoint stores it.
 struct LearnEvaluation {
