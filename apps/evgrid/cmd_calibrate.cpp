@@ -18,7 +18,8 @@ struct CalibrateArgs {
 };
 
 void print_corrections(const mapper::RigRefinement& r, const Rig& rig) {
-  std::printf("camera   rotation [px]            focal [px]  k1 [px]  (last round, at the corner)\n");
+  std::printf(
+      "camera   rotation [px]            focal [px]  k1 [px]  (last round, at the corner)\n");
   for (std::size_t c = 0; c < r.corrections.size(); ++c) {
     const auto& k = r.corrections[c];
     std::printf("%-8s %6.2f %6.2f %6.2f      %8.2f  %7.2f\n", rig.cameras[c].name.c_str(),
@@ -28,8 +29,7 @@ void print_corrections(const mapper::RigRefinement& r, const Rig& rig) {
 
 void run_calibrate(const CalibrateArgs& a) {
   const io::Dataset dataset = io::read_dataset(a.dataset_dir);
-  const mapper::SelfCalibration sc =
-      mapper::self_calibrate(dataset, a.params, progress_printer());
+  const mapper::SelfCalibration sc = mapper::self_calibrate(dataset, a.params, progress_printer());
   io::CalibrationFile file;
   file.dataset = dataset.name;
   file.method = "self-calibration";

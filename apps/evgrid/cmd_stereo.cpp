@@ -4,6 +4,7 @@
 #include <memory>
 #include <sstream>
 
+#include "calibration_option.hpp"
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
@@ -16,7 +17,7 @@ namespace evg::app {
 namespace {
 
 struct StereoArgs {
-  std::string dataset_dir, out, views, sectors_png, cameras;
+  std::string dataset_dir, out, views, sectors_png, cameras, calibration;
   mapper::StereoParams params;
   bool no_fine = false, no_mean = false, square = false, mono = false;
 };
@@ -59,7 +60,7 @@ void write_sector_picture(const mapper::StereoRanger& ranger, const io::Dataset&
 }
 
 void run_stereo(const StereoArgs& a) {
-  const io::Dataset dataset = io::read_dataset(a.dataset_dir);
+  const io::Dataset dataset = read_dataset_calibrated(a.dataset_dir, a.calibration);
   const mapper::StereoParams params = params_from(a);
   const std::vector<std::size_t> views =
       a.views.empty() ? mapper::ground_views(dataset) : mapper::parse_view_list(dataset, a.views);
@@ -70,6 +71,7 @@ void run_stereo(const StereoArgs& a) {
   file.dataset = a.dataset_dir;
   file.max_range_m = params.max_range_m;
   file.cameras = ranger.cameras();
+  file.rig = dataset.rig;
   const ProgressFn progress = progress_printer();
   std::size_t features = 0, hypotheses = 0;
   for (std::size_t n = 0; n < views.size(); ++n) {
@@ -123,6 +125,7 @@ const RegisterCommand kStereo{
        sub.add_option("--out", a->out, "ranges file to write (.evr)")->required();
        sub.add_option("--views", a->views,
                       "views: indices, ranges a-b or ids (default: all ground views)");
+       add_calibration_option(sub, a->calibration);
        sub.add_option("--sectors", a->sectors_png,
                       "write a PNG of the interest-camera assignment over the first view");
        add_params(sub, *a);

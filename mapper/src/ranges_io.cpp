@@ -8,6 +8,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
+#include "evg/io/calibration_io.hpp"
 
 namespace evg::mapper {
 namespace {
@@ -138,6 +139,7 @@ void write_ranges(const std::string& path, const RangesFile& file) {
     w.put(std::uint32_t(file.cameras.size()));
     for (int c : file.cameras) w.put(std::int32_t(c));
     w.put(file.max_range_m);
+    w.put_string(file.rig ? io::rig_to_json_text(*file.rig) : std::string());
     w.put(std::uint32_t(file.views.size()));
     for (const ViewRanges& v : file.views) {
       w.put_string(v.view_id);
@@ -157,9 +159,9 @@ RangesFile read_ranges(const std::string& path) {
     throw IoError(path, "not an evgrid ranges file (bad magic)");
   Reader r(in, path);
   const auto version = r.get<std::uint32_t>();
-  if (version != kRangesFormatVersion)
+  if (version != 1 && version != kRangesFormatVersion)
     throw IoError(path, "ranges format version " + std::to_string(version) +
-                            " is not supported (this build reads " +
+                            " is not supported (this build reads 1 to " +
                             std::to_string(kRangesFormatVersion) + ")");
   RangesFile file;
   file.dataset = r.get_string();
@@ -168,6 +170,10 @@ RangesFile read_ranges(const std::string& path) {
   file.max_range_m = r.get<double>();
   if (!(file.max_range_m > 0 && file.max_range_m < 1000))
     throw IoError(path, "corrupt ranges file: bad max_range_m");
+  if (version >= 2) {
+    const std::string rig = r.get_string();
+    if (!rig.empty()) file.rig = io::rig_from_json_text(rig, path);
+  }
   file.views.resize(r.count("view count"));
   for (ViewRanges& v : file.views) {
     v.view_id = r.get_string();

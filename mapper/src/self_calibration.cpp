@@ -1,5 +1,6 @@
 #include "evg/mapper/self_calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "evg/core/error.hpp"
@@ -28,6 +29,11 @@ std::vector<RigCorrespondence> gather(const io::Dataset& dataset, const Rig& rig
                                       const SelfCalibrationParams& params, std::size_t round,
                                       const ProgressFn& progress) {
   const StereoRanger ranger(rig, params.stereo);
+  // Wall feet and door bottoms lie within a few cm of the floor too; as the rig improves, the
+  // floor points' heights tighten, and so can the band that tells them from the rest.
+  SelfCalibrationParams round_params = params;
+  round_params.floor_band_m =
+      std::max(params.floor_band_min_m, params.floor_band_m / std::pow(3.0, double(round)));
   std::vector<RigCorrespondence> obs;
   for (std::size_t k = 0; k < views.size(); ++k) {
     const io::ViewRecord& v = dataset.views[views[k]];
@@ -37,7 +43,7 @@ std::vector<RigCorrespondence> gather(const io::Dataset& dataset, const Rig& rig
                                              ranger.setup().window.radius + 1);
     const auto features = match_features(view, ranger.setup(), points);
     auto found = find_correspondences(rig, view, ranger.setup(), features, v.T_world_rig,
-                                      dataset.floor_z, params);
+                                      dataset.floor_z, round_params);
     obs.insert(obs.end(), std::make_move_iterator(found.begin()),
                std::make_move_iterator(found.end()));
     if (progress)
@@ -56,11 +62,13 @@ void SelfCalibrationParams::validate(const std::string& where) const {
   if (rounds < 1 || rounds > 10) bad("rounds", "must be in 1..10");
   if (search_radius_px < 1 || search_radius_px > 10) bad("search_radius_px", "must be in 1..10");
   if (!(distinct_ratio > 0 && distinct_ratio <= 1)) bad("distinct_ratio", "must be in (0, 1]");
-  if (!(max_cost > 0)) bad("max_cost", "must be positive");
+  if (!(cost_quantile > 0 && cost_quantile <= 1)) bad("cost_quantile", "must be in (0, 1]");
   if (!(huber_px > 0 && std::isfinite(huber_px))) bad("huber_px", "must be positive");
   if (!(prior_px > 0 && std::isfinite(prior_px))) bad("prior_px", "must be positive");
   if (iterations < 1 || iterations > 1000) bad("iterations", "must be in 1..1000");
   if (!(floor_band_m >= 0 && std::isfinite(floor_band_m))) bad("floor_band_m", "must be >= 0");
+  if (!(floor_band_min_m >= 0 && floor_band_min_m <= floor_band_m))
+    bad("floor_band_min_m", "must be in 0..floor_band_m");
   if (!(floor_sigma_m >= 0 && std::isfinite(floor_sigma_m))) bad("floor_sigma_m", "must be >= 0");
   stereo.validate(where + ".stereo");
 }

@@ -93,11 +93,20 @@ std::vector<RigCorrespondence> find_correspondences(const Rig& rig, const MatchV
                                                     const std::vector<RangedFeature>& features,
                                                     const Pose& T_world_rig, double floor_z,
                                                     const SelfCalibrationParams& params) {
-  // Most distinctive first: best cost far below the best cost at other ranges.
+  // Cheap matches (costs scale with the scene's contrast, so the bar is the view's own quantile),
+  // most distinctive first: best cost far below the best cost at other ranges.
+  std::vector<float> best_costs;
+  for (const RangedFeature& f : features)
+    if (f.best >= 0) best_costs.push_back(f.costs[f.best]);
+  if (best_costs.empty()) return {};
+  const auto q =
+      best_costs.begin() + std::ptrdiff_t((best_costs.size() - 1) * params.cost_quantile);
+  std::nth_element(best_costs.begin(), q, best_costs.end());
+  const float max_cost = *q;
   std::vector<std::pair<double, std::size_t>> ranked;
   for (std::size_t i = 0; i < features.size(); ++i) {
     const RangedFeature& f = features[i];
-    if (f.best < 0 || !(f.costs[f.best] <= params.max_cost)) continue;
+    if (f.best < 0 || !(f.costs[f.best] <= max_cost)) continue;
     const double ratio = f.costs[f.best] / std::max(runner_up_cost(f, 3), 1e-9);
     if (ratio <= params.distinct_ratio) ranked.emplace_back(ratio, i);
   }

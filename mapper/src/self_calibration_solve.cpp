@@ -52,7 +52,8 @@ double floor_residual(const RigCorrespondence& o, const Vec3& p, const SelfCalib
 Rig corrected(const Rig& base, const Eigen::VectorXd& u) {
   Rig r = base;
   for (int c = 0; c < int(base.size()); ++c)
-    r.cameras[c] = apply_correction(base.cameras[c], to_correction(u.segment<kPerCamera>(kPerCamera * c)));
+    r.cameras[c] =
+        apply_correction(base.cameras[c], to_correction(u.segment<kPerCamera>(kPerCamera * c)));
   return r;
 }
 
@@ -61,8 +62,7 @@ double huber_weight(double residual_norm, double k) {
 }
 
 double huber_cost(double residual_norm, double k) {
-  return residual_norm <= k ? 0.5 * residual_norm * residual_norm
-                            : k * (residual_norm - 0.5 * k);
+  return residual_norm <= k ? 0.5 * residual_norm * residual_norm : k * (residual_norm - 0.5 * k);
 }
 
 /// Robust cost of one correspondence with the rig `r` and point p; large if it falls behind.
@@ -223,8 +223,8 @@ void lm_step(const Problem& pb, const Eigen::VectorXd& u, const std::vector<Vec3
       b.segment<kPerCamera>(c0) += w * Jc.transpose() * r;
       gp[f] += w * Jp.transpose() * r;
     }
-    Hpp += lambda * Eigen::Matrix3d(Hpp.diagonal().asDiagonal()) +
-           1e-12 * Eigen::Matrix3d::Identity();
+    Hpp +=
+        lambda * Eigen::Matrix3d(Hpp.diagonal().asDiagonal()) + 1e-12 * Eigen::Matrix3d::Identity();
     Hpp_inv[f] = Hpp.inverse();
     S -= Hpc[f].transpose() * Hpp_inv[f] * Hpc[f];
     b -= Hpc[f].transpose() * Hpp_inv[f] * gp[f];
@@ -232,8 +232,7 @@ void lm_step(const Problem& pb, const Eigen::VectorXd& u, const std::vector<Vec3
   S += lambda * Eigen::MatrixXd(S.diagonal().asDiagonal());
   du = S.ldlt().solve(-b);
   dp.resize(pb.obs.size());
-  for (std::size_t f = 0; f < pb.obs.size(); ++f)
-    dp[f] = -Hpp_inv[f] * (gp[f] + Hpc[f] * du);
+  for (std::size_t f = 0; f < pb.obs.size(); ++f) dp[f] = -Hpp_inv[f] * (gp[f] + Hpc[f] * du);
 }
 
 double robust_rms(const Rig& r, const std::vector<RigCorrespondence>& obs,
@@ -284,14 +283,17 @@ RigRefinement refine_rig(const Rig& rig, const std::vector<RigCorrespondence>& o
                          "correspondence names camera " + std::to_string(c) + " not in the rig");
   Problem pb{rig, obs, params, {}};
   const double k = params.huber_px;
-  // Floor points of known height observe everything but the common yaw (about optical y).
-  const auto floor_points = std::count_if(obs.begin(), obs.end(),
-                                          [](const RigCorrespondence& o) { return o.on_floor; });
-  pb.gauge = floor_points >= 20 && params.floor_sigma_m > 0 ? std::vector<int>{1}
+  // Floor points of known height observe the common convergence, pitch and roll, but neither
+  // the common yaw (about optical y) nor the common focal change (it scales depths along the
+  // optical axes, which leaves heights alone).
+  const auto floor_points =
+      std::count_if(obs.begin(), obs.end(), [](const RigCorrespondence& o) { return o.on_floor; });
+  pb.gauge = floor_points >= 20 && params.floor_sigma_m > 0 ? std::vector<int>{1, 3}
                                                             : std::vector<int>{0, 1, 2, 3};
   Eigen::VectorXd u = Eigen::VectorXd::Zero(kPerCamera * pb.ncam());
   std::vector<Vec3> points(obs.size());
-  for (std::size_t f = 0; f < obs.size(); ++f) points[f] = triangulate(rig, obs[f], obs[f].p_rig, params);
+  for (std::size_t f = 0; f < obs.size(); ++f)
+    points[f] = triangulate(rig, obs[f], obs[f].p_rig, params);
 
   RigRefinement out;
   out.rms_before_px = robust_rms(rig, obs, points, k, nullptr);

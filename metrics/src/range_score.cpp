@@ -106,7 +106,15 @@ void RangeScoreParams::validate() const {
 RangeScore score_ranges(const mapper::RangesFile& ranges, const std::string& dataset_dir,
                         const RangeScoreParams& params, const ProgressFn& progress) {
   params.validate();
-  const io::Dataset ds = io::read_dataset(dataset_dir);
+  io::Dataset ds = io::read_dataset(dataset_dir);
+  // The features' pixels are in the images rectified with the rig they were ranged with.
+  if (ranges.rig) {
+    if (ranges.rig->size() != ds.rig.size())
+      throw InputError(dataset_dir + "/dataset.json", 0, "rig",
+                       "the ranges were made with a rig of " + std::to_string(ranges.rig->size()) +
+                           " cameras, the data set has " + std::to_string(ds.rig.size()));
+    ds.rig = *ranges.rig;
+  }
   const io::DatasetTruth truth = io::read_truth(dataset_dir);
   std::unordered_map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < ds.views.size(); ++i) index[ds.views[i].id] = i;

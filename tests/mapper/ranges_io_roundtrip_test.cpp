@@ -109,5 +109,36 @@ TEST(RangesIo, MismatchedCurveIsRejectedOnWrite) {
   EXPECT_THROW(write_ranges(dir.file("r.evr"), file), ShapeError);
 }
 
+TEST(RangesIo, KeepsTheRigTheRangesWereMadeWith) {
+  test::TempDir dir;
+  RangesFile in = sample();
+  write_ranges(dir.file("a.evr"), in);
+  EXPECT_FALSE(read_ranges(dir.file("a.evr")).rig);  // none given: the data set's reported one
+  in.rig = make_equilateral_rig(EquilateralRigParams{});
+  in.rig->cameras[1].model.k1 = -0.0123;
+  in.rig->cameras[2].model.fx = 512.25;
+  write_ranges(dir.file("b.evr"), in);
+  const RangesFile out = read_ranges(dir.file("b.evr"));
+  ASSERT_TRUE(out.rig);
+  ASSERT_EQ(out.rig->size(), 3u);
+  EXPECT_DOUBLE_EQ(out.rig->cameras[1].model.k1, -0.0123);
+  EXPECT_DOUBLE_EQ(out.rig->cameras[2].model.fx, 512.25);
+  EXPECT_TRUE(out.rig->cameras[2].T_rig_camera.isApprox(in.rig->cameras[2].T_rig_camera, 1e-12));
+}
+
+TEST(RangedFeature, BestRangeIsRefinedToTheParabolaVertex) {
+  RangedFeature f;
+  f.ranges = {1.0f, 1.1f, 1.2f, 1.3f};
+  // Costs of a parabola with its vertex a quarter step past hypothesis 1.
+  for (float k : {0.f, 1.f, 2.f, 3.f}) f.costs.push_back(5.f + (k - 1.25f) * (k - 1.25f));
+  f.best = 1;
+  EXPECT_NEAR(f.best_range(), 1.125f, 1e-5);
+  EXPECT_FLOAT_EQ(f.best_hypothesis_range(), 1.1f);
+  f.best = 0;  // at an end of the curve there is nothing to refine against
+  EXPECT_FLOAT_EQ(f.best_range(), 1.0f);
+  f.best = -1;
+  EXPECT_EQ(f.best_range(), 0.0f);
+}
+
 }  // namespace
 }  // namespace evg::mapper

@@ -2,19 +2,24 @@
 // The ranges file written by `evgrid stereo`: features, whole match curves and best ranges of
 // any number of views, in a compact versioned binary (docs/stereo.md, "Ranges file").
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "evg/core/rig.hpp"
 #include "evg/mapper/match_curve.hpp"
 
 namespace evg::mapper {
 
-inline constexpr std::uint32_t kRangesFormatVersion = 1;
+inline constexpr std::uint32_t kRangesFormatVersion = 2;  ///< 1 is still read
 
 struct RangesFile {
   std::string dataset;        ///< the data set the ranges came from (informational)
   std::vector<int> cameras;   ///< rig cameras the matcher used (baselines for scoring)
   double max_range_m = 12.0;  ///< ranges are stored as 16-bit fractions of this [m]
+  /// The calibration the features were rectified and ranged with (version 2; empty when read
+  /// from version 1, whose ranges used the data set's reported rig).
+  std::optional<Rig> rig;
   std::vector<ViewRanges> views;
 };
 

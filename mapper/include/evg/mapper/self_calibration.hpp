@@ -40,18 +40,19 @@ struct RigCorrespondence {
 };
 
 struct SelfCalibrationParams {
-  int views = 16;                 ///< views used, spread evenly over the run
-  int features_per_view = 1500;   ///< most distinctive matches kept per view
-  int rounds = 2;                 ///< match -> refine -> match again with the refined rig
-  int search_radius_px = 3;       ///< 2-D search around the best range's projection [px]
-  double distinct_ratio = 0.6;    ///< best cost below this x the best cost elsewhere [1]
-  double max_cost = 150.0;        ///< matches costlier than this are not used [grey levels^2]
-  double huber_px = 1.0;          ///< residuals beyond this are down-weighted [px]
-  double prior_px = 4.0;          ///< prior width of each correction unit [px]
-  double floor_band_m = 0.05;     ///< matches this close to the floor height are floor points [m]
-  double floor_sigma_m = 0.005;   ///< how well a floor point's height is known [m]; 0: unused
-  int iterations = 20;            ///< Levenberg-Marquardt iterations per round
-  StereoParams stereo;            ///< the matcher that finds the features
+  int views = 16;                  ///< views used, spread evenly over the run
+  int features_per_view = 1500;    ///< most distinctive matches kept per view
+  int rounds = 2;                  ///< match -> refine -> match again with the refined rig
+  int search_radius_px = 3;        ///< 2-D search around the best range's projection [px]
+  double distinct_ratio = 0.6;     ///< best cost below this x the best cost elsewhere [1]
+  double cost_quantile = 0.5;      ///< only matches at most the view's cost at this quantile [1]
+  double huber_px = 1.0;           ///< residuals beyond this are down-weighted [px]
+  double prior_px = 4.0;           ///< prior width of each correction unit [px]
+  double floor_band_m = 0.05;      ///< matches this close to the floor height are floor points [m]
+  double floor_band_min_m = 0.01;  ///< each round narrows the band 3x, down to this [m]
+  double floor_sigma_m = 0.005;    ///< how well a floor point's height is known [m]; 0: unused
+  int iterations = 20;             ///< Levenberg-Marquardt iterations per round
+  StereoParams stereo;             ///< the matcher that finds the features
 
   /// Throws evg::InputError naming the bad key.
   void validate(const std::string& where = "self-calibration") const;
@@ -59,18 +60,19 @@ struct SelfCalibrationParams {
 
 /// Bundle adjustment result over the correspondences.
 struct RigRefinement {
-  Rig rig;                                  ///< the refined rig
+  Rig rig;                                    ///< the refined rig
   std::vector<CameraCorrection> corrections;  ///< per rig camera, relative to the input rig
-  double rms_before_px = 0.0;               ///< robust RMS reprojection error, start [px]
-  double rms_after_px = 0.0;                ///< after refinement [px]
-  int observations = 0;                     ///< correspondences used
-  int inliers = 0;                          ///< of which end within 3 huber widths
+  double rms_before_px = 0.0;                 ///< robust RMS reprojection error, start [px]
+  double rms_after_px = 0.0;                  ///< after refinement [px]
+  int observations = 0;                       ///< correspondences used
+  int inliers = 0;                            ///< of which end within 3 huber widths
 };
 
 /// Refines every camera of `rig` so the correspondences agree. Correspondences alone leave a
 /// common rotation, a common focal change and a common convergence (an offset in inverse
 /// depth) unobservable; floor points of known height pin all but the common yaw, which stays
-/// that of `rig` (as do the others when there are no floor points). Throws evg::InputError if there are too few correspondences.
+/// that of `rig` (as do the others when there are no floor points). Throws evg::InputError if there
+/// are too few correspondences.
 [[nodiscard]] RigRefinement refine_rig(const Rig& rig, const std::vector<RigCorrespondence>& obs,
                                        const SelfCalibrationParams& params);
 
