@@ -1,5 +1,7 @@
-// Stereo front end speed on a 10,000-feature trinocular view (640x480, synthetic corridor):
-// the fast matcher beside the plain reference matcher on the same features, and the whole view.
+// Stereo front end speed on a 10,000-feature trinocular view (640x480, synthetic corridor,
+// default parameters): the whole view (rectify + means + interest + match) on both cores, each
+// stage on one thread (its CPU time is the stage's whole work, a load-independent figure on a
+// busy machine), and the fast matcher beside the plain reference matcher on the same features.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -38,16 +40,42 @@ std::vector<InterestPoint> first(const std::vector<InterestPoint>& p, std::size_
   return {p.begin(), p.begin() + std::min(n, p.size())};
 }
 
-void BM_MatchView10k(benchmark::State& state) {
+// The figure: one 10,000-feature view, raw images in, ranged features out, 2 cores.
+void BM_RangeWholeView10k(benchmark::State& state) {
   const BenchView& b = BenchView::get();
   for (auto _ : state)
-    benchmark::DoNotOptimize(match_features(b.view, b.ranger->setup(), b.points));
+    benchmark::DoNotOptimize(b.ranger->range_images(b.shot.images, evg::Pose::Identity(), "v"));
   state.counters["features"] = double(b.points.size());
   state.SetLabel(window_dot_isa());
 }
-BENCHMARK(BM_MatchView10k)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RangeWholeView10k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// One thread: its CPU time is the whole work, a load-independent figure on a busy machine.
+void BM_RangeWholeView10kOneThread(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(b.ranger->range_images(b.shot.images, evg::Pose::Identity(), "v"));
+}
+BENCHMARK(BM_RangeWholeView10kOneThread)->Unit(benchmark::kMillisecond);
+
+// Stages, one thread each: rectification with window means, the interest operator, matching.
+void BM_PrepareOneThread(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(b.ranger->prepare(b.shot.images, evg::Pose::Identity()));
+}
+BENCHMARK(BM_PrepareOneThread)->Unit(benchmark::kMillisecond);
+
+void BM_InterestOneThread(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(pick_interest_points(b.view.images, b.ranger->sectors(), b.params,
+                                                  b.ranger->setup().window.radius + 1));
+}
+BENCHMARK(BM_InterestOneThread)->Unit(benchmark::kMillisecond);
+
 void BM_MatchView10kOneThread(benchmark::State& state) {
   const BenchView& b = BenchView::get();
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
@@ -56,21 +84,8 @@ void BM_MatchView10kOneThread(benchmark::State& state) {
 }
 BENCHMARK(BM_MatchView10kOneThread)->Unit(benchmark::kMillisecond);
 
-void BM_RangeWholeView10k(benchmark::State& state) {
-  const BenchView& b = BenchView::get();
-  for (auto _ : state)
-    benchmark::DoNotOptimize(b.ranger->range_images(b.shot.images, evg::Pose::Identity(), "v"));
-}
-BENCHMARK(BM_RangeWholeView10k)->Unit(benchmark::kMillisecond)->UseRealTime();
-
-// Side by side on the same 200 features: the ratio of these two is the speed-up.
-void BM_MatchFast200(benchmark::State& state) {
-  const BenchView& b = BenchView::get();
-  const auto pts = first(b.points, 200);
-  for (auto _ : state) benchmark::DoNotOptimize(match_features(b.view, b.ranger->setup(), pts));
-}
-BENCHMARK(BM_MatchFast200)->Unit(benchmark::kMillisecond)->UseRealTime();
-
+// Side by side on the same 200 features, one thread: the ratio of these two is the speed-up
+// (the fast one includes its per-view tables, built here for 200 features only).
 void BM_MatchFast200OneThread(benchmark::State& state) {
   const BenchView& b = BenchView::get();
   const auto pts = first(b.points, 200);
@@ -86,6 +101,6 @@ void BM_MatchReference200(benchmark::State& state) {
     for (const auto& p : pts)
       benchmark::DoNotOptimize(match_feature_reference(b.view, b.ranger->setup(), p));
 }
-BENCHMARK(BM_MatchReference200)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_MatchReference200)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

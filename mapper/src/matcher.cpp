@@ -1,6 +1,7 @@
 // The fast matcher: exact integer window SSDs over 16-bit fixed-point images (one dot product
-// per window; sums of squares and means from a per-pixel table), a per-feature cache of window
-// costs shared by neighbouring hypotheses' fine searches, TBB over features.
+// per window; sums of squares and means from a per-pixel table); per feature and camera every
+// pixel of the fine-search strip (the union of all hypotheses' discs, which overlap) costed once,
+// in raster order; TBB over features in raster order.
 #include "evg/mapper/matcher.hpp"
 
 #include <tbb/blocked_range.h>
@@ -20,50 +21,39 @@
 namespace evg::mapper {
 namespace {
 
-// Window costs already computed for one feature in one camera: direct-mapped on the pixel's
-// coordinates modulo 64. Hypotheses move monotonically along the track, so a pixel whose
-// entry another evicts (64 px further on) is never asked for again; a miss only recomputes.
-class CostCache {
- public:
-  CostCache() : keys_(kSize, 0), values_(kSize) {}
-  void next_feature() { stamp_ += std::uint64_t(1) << 32; }
-  // The cached cost at (x, y), or nullptr; `slot` receives where to store it.
-  const float* find(int x, int y, std::uint64_t* key, std::size_t* slot) const {
-    *key = stamp_ | (std::uint64_t(std::uint32_t(y)) << 16) | std::uint32_t(x);
-    *slot = (std::size_t(y & kMask) << kBits) | std::size_t(x & kMask);
-    return keys_[*slot] == *key ? &values_[*slot] : nullptr;
+// One feature's fine-search strip in one camera: the track's rounded centre per hypothesis
+// and the window cost of every pixel some hypothesis' disc covers. Costs live in the strip's
+// bounding box; per box row only the interval [row_lo, row_hi] the discs reach is touched.
+struct Strip {
+  static constexpr float kNotNeeded = -1.0f;
+  static constexpr float kNeeded = -2.0f;
+  std::vector<Eigen::Vector2i> centre;  // per hypothesis
+  std::vector<Eigen::Vector2f> frac;    // centre - nominal, per hypothesis
+  std::vector<char> visible;            // per hypothesis
+  std::vector<float> cost;              // bounding box, row-major
+  std::vector<int> row_lo, row_hi;      // per box row: pixels the discs reach
+  int x0 = 0, y0 = 0, width = 0, height = 0;
+  [[nodiscard]] float& at(int x, int y) {
+    return cost[std::size_t(y - y0) * width + std::size_t(x - x0)];
   }
-  void store(std::size_t slot, std::uint64_t key, float value) {
-    keys_[slot] = key, values_[slot] = value;
-  }
-
- private:
-  static constexpr int kBits = 6;
-  static constexpr int kMask = (1 << kBits) - 1;
-  static constexpr std::size_t kSize = std::size_t(1) << (2 * kBits);
-  std::vector<std::uint64_t> keys_;
-  std::vector<float> values_;
-  std::uint64_t stamp_ = 0;
 };
 
 struct Scratch {
   std::vector<std::int16_t> patch;
-  std::vector<CostCache> caches;
+  Strip strip;
 };
 
 // One camera's fixed-point image, window spans and per-pixel window stats.
 struct SlotData {
   PackedImage image;
   std::vector<PackedSpan> spans;
-  std::vector<WindowStats> stats;
-  [[nodiscard]] const WindowStats& stats_at(int x, int y) const {
-    return stats[std::size_t(y) * image.width + x];
-  }
+  WindowStatsTable stats;
 };
 
 // The feature being matched: its patch and its window's stats.
 struct FeatureWindow {
   const std::int16_t* patch;
+  std::int64_t energy;
   const WindowStats& stats;
 };
 
@@ -75,16 +65,17 @@ struct ViewKernel {
   std::vector<Eigen::Vector2i> offsets;
   float clip;
   float area;
-  float samples;  // window pixels times channels
-  float penalty;  // per px^2 of fine offset
+  float samples;               // window pixels times channels
+  float penalty;               // per px^2 of fine offset
+  std::vector<int> disc_half;  // fine-search disc: half width of the row at dy + radius
 
   // Window cost at pixel t of slot j [grey levels^2].
   float cost(const FeatureWindow& a, int j, const Eigen::Vector2i& t) const {
     const SlotData& s = slots[j];
     const std::int64_t dot =
         window_dot(a.patch, s.image.at(t.x(), t.y()), s.spans.data(), int(s.spans.size()));
-    const WindowStats& b = s.stats_at(t.x(), t.y());
-    const std::int64_t ssd_fixed = a.stats.energy + b.energy - 2 * dot;
+    const WindowStats& b = s.stats.at(t.x(), t.y());
+    const std::int64_t ssd_fixed = a.energy + s.stats.energy(t.x(), t.y()) - 2 * dot;
     const float ssd = float(double(ssd_fixed) * (1.0 / (kFixedPerGrey * kFixedPerGrey)));
     float correction = 0;
     for (int c = 0; c < s.image.channels; ++c) {
@@ -104,7 +95,14 @@ ViewKernel make_kernel(const MatchView& view, const MatchSetup& setup) {
                float(setup.params.mean_clip),
                float(setup.window.area),
                float(setup.window.area * view.images.front().channels),
-               float(setup.params.fine_penalty)};
+               float(setup.params.fine_penalty),
+               {}};
+  const int radius = setup.params.fine_radius_px;
+  for (int dy = -radius; dy <= radius; ++dy) {
+    int half = 0;
+    while ((half + 1) * (half + 1) + dy * dy <= radius * radius) ++half;
+    k.disc_half.push_back(half);
+  }
   tbb::parallel_for(std::size_t(0), view.images.size(), [&](std::size_t j) {
     SlotData& s = k.slots[j];
     s.image = pack_image(view.images[j]);
@@ -114,34 +112,85 @@ ViewKernel make_kernel(const MatchView& view, const MatchSetup& setup) {
   return k;
 }
 
-// Best cost over the fine search around the nominal pixel, with the offset penalty.
-float fine_search(const ViewKernel& k, const FeatureWindow& a, const Track& t, double r,
-                  CostCache& cache) {
+// The track's centre pixel per hypothesis, the bounding box of the discs around them and
+// each box row's interval of disc pixels (marked kNotNeeded until cost_strip marks them).
+void place_strip(const ViewKernel& k, const Track& t, const std::vector<float>& ranges,
+                 Strip& strip) {
   const SlotData& s = k.slots[t.slot];
-  const Vec2 nominal = t.pixel(r);
-  Eigen::Vector2i q;
-  if (!track_centre(nominal, s.image.width, s.image.height, k.setup.margin_px(), &q))
-    return std::numeric_limits<float>::infinity();
-  const float fx = float(q.x() - nominal.x()), fy = float(q.y() - nominal.y());
-  float best = std::numeric_limits<float>::infinity();
-  for (const Eigen::Vector2i& o : k.offsets) {
-    const float ox = fx + float(o.x()), oy = fy + float(o.y());
-    const float penalty = k.penalty * (ox * ox + oy * oy);
-    if (penalty >= best) continue;  // costs are >= 0: this offset cannot win
-    const Eigen::Vector2i p = q + o;
-    std::uint64_t key = 0;
-    std::size_t slot = 0;
-    const float* hit = cache.find(p.x(), p.y(), &key, &slot);
-    float c = 0;
-    if (hit) {
-      c = *hit;
-    } else {
-      c = k.cost(a, t.slot, p);
-      cache.store(slot, key, c);
-    }
-    best = std::min(best, c + penalty);
+  const int n = int(ranges.size()), radius = k.setup.params.fine_radius_px;
+  strip.centre.resize(n), strip.frac.resize(n), strip.visible.assign(n, 0);
+  int lo_x = s.image.width, lo_y = s.image.height, hi_x = -1, hi_y = -1;
+  for (int h = 0; h < n; ++h) {
+    const Vec2 nominal = t.pixel(ranges[h]);
+    Eigen::Vector2i& q = strip.centre[h];
+    if (!track_centre(nominal, s.image.width, s.image.height, k.setup.margin_px(), &q)) continue;
+    strip.visible[h] = 1;
+    strip.frac[h] = Eigen::Vector2f(float(q.x() - nominal.x()), float(q.y() - nominal.y()));
+    lo_x = std::min(lo_x, q.x()), hi_x = std::max(hi_x, q.x());
+    lo_y = std::min(lo_y, q.y()), hi_y = std::max(hi_y, q.y());
   }
-  return best;
+  strip.x0 = lo_x - radius, strip.y0 = lo_y - radius;
+  strip.width = std::max(0, hi_x - lo_x + 2 * radius + 1);
+  strip.height = std::max(0, hi_y - lo_y + 2 * radius + 1);
+  strip.cost.resize(std::size_t(strip.width) * strip.height);  // rows touched are set below
+  strip.row_lo.assign(strip.height, std::numeric_limits<int>::max());
+  strip.row_hi.assign(strip.height, std::numeric_limits<int>::min());
+  for (int h = 0; h < n; ++h) {
+    if (!strip.visible[h]) continue;
+    const Eigen::Vector2i& q = strip.centre[h];
+    for (int dy = -radius; dy <= radius; ++dy) {
+      const int row = q.y() + dy - strip.y0, half = k.disc_half[dy + radius];
+      strip.row_lo[row] = std::min(strip.row_lo[row], q.x() - half);
+      strip.row_hi[row] = std::max(strip.row_hi[row], q.x() + half);
+    }
+  }
+  for (int row = 0; row < strip.height; ++row)
+    if (strip.row_lo[row] <= strip.row_hi[row])
+      std::fill(&strip.at(strip.row_lo[row], strip.y0 + row),
+                &strip.at(strip.row_hi[row], strip.y0 + row) + 1, Strip::kNotNeeded);
+}
+
+// Costs every pixel some disc covers, once, row by row (memory order), fetching the window
+// stats a few rows ahead: each row's first stats record is otherwise a cache miss.
+void cost_strip(const ViewKernel& k, const FeatureWindow& a, int slot, Strip& strip) {
+  constexpr int kAhead = 3;
+  for (std::size_t h = 0; h < strip.centre.size(); ++h)
+    if (strip.visible[h])
+      for (const Eigen::Vector2i& o : k.offsets)
+        strip.at(strip.centre[h].x() + o.x(), strip.centre[h].y() + o.y()) = Strip::kNeeded;
+  const SlotData& s = k.slots[slot];
+  const auto prefetch_row = [&](int row) {
+    if (row >= strip.height || strip.row_lo[row] > strip.row_hi[row]) return;
+    for (int x = strip.row_lo[row]; x <= strip.row_hi[row] + 3; x += 4)
+      __builtin_prefetch(&s.stats.at(std::min(x, strip.row_hi[row]), strip.y0 + row));
+  };
+  for (int row = 0; row < kAhead; ++row) prefetch_row(row);
+  for (int row = 0; row < strip.height; ++row) {
+    prefetch_row(row + kAhead);
+    const int y = strip.y0 + row;
+    for (int x = strip.row_lo[row]; x <= strip.row_hi[row]; ++x) {
+      float& c = strip.at(x, y);
+      if (c == Strip::kNeeded) c = k.cost(a, slot, Eigen::Vector2i(x, y));
+    }
+  }
+}
+
+// Adds to each hypothesis' cost its best over the fine search, with the offset penalty.
+void add_fine_search(const ViewKernel& k, Strip& strip, std::vector<float>& costs) {
+  for (std::size_t h = 0; h < costs.size(); ++h) {
+    if (!strip.visible[h]) {
+      costs[h] = std::numeric_limits<float>::infinity();
+      continue;
+    }
+    const Eigen::Vector2i& q = strip.centre[h];
+    float best = std::numeric_limits<float>::infinity();
+    for (const Eigen::Vector2i& o : k.offsets) {
+      const float ox = strip.frac[h].x() + float(o.x()), oy = strip.frac[h].y() + float(o.y());
+      best =
+          std::min(best, strip.at(q.x() + o.x(), q.y() + o.y()) + k.penalty * (ox * ox + oy * oy));
+    }
+    costs[h] += best;
+  }
 }
 
 RangedFeature match_one(const ViewKernel& k, const InterestPoint& ip, Scratch& scratch) {
@@ -155,18 +204,15 @@ RangedFeature match_one(const ViewKernel& k, const InterestPoint& ip, Scratch& s
   f.costs.assign(f.ranges.size(), 0.0f);
   const SlotData& own = k.slots[ip.slot];
   gather_patch(own.image.at(ip.x, ip.y), own.spans, &scratch.patch);
-  const FeatureWindow a{scratch.patch.data(), own.stats_at(ip.x, ip.y)};
-  const std::vector<Track> tracks = feature_tracks(view, ip.slot, f.direction_world);
-  scratch.caches.resize(view.images.size());
-  for (auto& c : scratch.caches) c.next_feature();
-  float best = std::numeric_limits<float>::infinity();
-  for (std::size_t h = 0; h < f.ranges.size(); ++h) {
-    float total = 0;
-    for (const Track& t : tracks)
-      total += fine_search(k, a, t, f.ranges[h], scratch.caches[t.slot]);
-    f.costs[h] = total;
-    if (total < best) best = total, f.best = int(h);
+  const FeatureWindow a{scratch.patch.data(), own.stats.energy(ip.x, ip.y),
+                        own.stats.at(ip.x, ip.y)};
+  for (const Track& t : feature_tracks(view, ip.slot, f.direction_world)) {
+    place_strip(k, t, f.ranges, scratch.strip);
+    cost_strip(k, a, t.slot, scratch.strip);
+    add_fine_search(k, scratch.strip, f.costs);
   }
+  const auto best = std::min_element(f.costs.begin(), f.costs.end());  // the first minimum
+  if (best != f.costs.end() && std::isfinite(*best)) f.best = int(best - f.costs.begin());
   return f;
 }
 
@@ -177,13 +223,16 @@ std::vector<RangedFeature> match_features(const MatchView& view, const MatchSetu
   std::vector<RangedFeature> features(points.size());
   if (points.empty()) return features;
   const ViewKernel kernel = make_kernel(view, setup);
-  // Work in raster order of each camera: neighbouring features have neighbouring tracks, so
-  // their windows, energies and means are still in cache. Each writes its own slot.
+  // Work camera by camera in 32 x 32 tiles, raster order inside each: neighbouring features
+  // have neighbouring tracks, so their image rows and window stats are still in cache. Each
+  // feature writes its own slot (deterministic).
   std::vector<std::size_t> order(points.size());
   std::iota(order.begin(), order.end(), std::size_t(0));
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     const InterestPoint &p = points[a], &q = points[b];
-    return std::tie(p.slot, p.y, p.x) < std::tie(q.slot, q.y, q.x);
+    constexpr int kTile = 32;
+    return std::make_tuple(p.slot, p.y / kTile, p.x / kTile, p.y, p.x) <
+           std::make_tuple(q.slot, q.y / kTile, q.x / kTile, q.y, q.x);
   });
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 16),

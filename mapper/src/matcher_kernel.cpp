@@ -125,7 +125,7 @@ std::vector<PackedSpan> packed_spans(const MatchWindow& window, const PackedImag
   return spans;
 }
 
-std::vector<WindowStats> window_stats(const PackedImage& image, const MatchWindow& window) {
+WindowStatsTable window_stats(const PackedImage& image, const MatchWindow& window) {
   const int w = image.width, h = image.height, r = window.radius, nc = image.channels;
   // Per row, prefix sums over x of (sum of squares, value per channel): 4 per entry.
   std::vector<std::int64_t> prefix(std::size_t(h) * (w + 1) * 4, 0);
@@ -140,7 +140,12 @@ std::vector<WindowStats> window_stats(const PackedImage& image, const MatchWindo
       for (int c = 0; c < nc; ++c) next[0] += std::int64_t(px[c]) * px[c];
     }
   });
-  std::vector<WindowStats> stats(std::size_t(w) * h);
+  WindowStatsTable table;
+  table.width = w;
+  table.stats.resize(std::size_t(w) * h);
+  const std::int64_t max_value = 255 * kFixedPerGrey;
+  const bool wide = std::int64_t(window.area) * nc * max_value * max_value > 0xffffffffLL;
+  if (wide) table.wide_energy.assign(std::size_t(w) * h, 0);
   const double to_mean = 1.0 / (double(window.area) * kFixedPerGrey);
   tbb::parallel_for(r, std::max(r, h - r), [&](int y) {
     for (int x = r; x < w - r; ++x) {
@@ -151,12 +156,17 @@ std::vector<WindowStats> window_stats(const PackedImage& image, const MatchWindo
         const std::int64_t* lo = p + 4 * (x + run.dx0);
         for (int k = 0; k < 4; ++k) sum[k] += hi[k] - lo[k];
       }
-      WindowStats& s = stats[std::size_t(y) * w + x];
-      s.energy = sum[0];
+      const std::size_t i = std::size_t(y) * w + x;
+      WindowStats& s = table.stats[i];
       for (int c = 0; c < 3; ++c) s.mean[c] = float(double(sum[1 + c]) * to_mean);
+      if (wide) {
+        table.wide_energy[i] = sum[0];
+      } else {
+        s.energy = std::uint32_t(sum[0]);
+      }
     }
   });
-  return stats;
+  return table;
 }
 
 }  // namespace evg::mapper

@@ -88,6 +88,7 @@ TEST(Interest, MaximaOfVarianceWithSuppression) {
   s.cameras = {0};
   s.owner.emplace_back(60, 40, 1, std::uint8_t(0));
   StereoParams p;
+  p.variance_radius_px = 2, p.nms_radius_px = 2;
   p.max_features = 2;
   const auto pts = pick_interest_points({img}, s, p, 5);
   ASSERT_EQ(pts.size(), 2u);

@@ -100,11 +100,11 @@ TEST(WindowKernel, VectorisedEqualsPortableAndExact) {
     const std::int16_t* centre = packed.at(cx, cy);
     EXPECT_EQ(window_dot(patch.data(), centre, spans.data(), int(spans.size())), exact);
     EXPECT_EQ(window_dot_portable(patch.data(), centre, spans.data(), int(spans.size())), exact);
-    const auto stats = window_stats(packed, window);
-    const WindowStats& s = stats[std::size_t(cy) * packed.width + cx];
-    EXPECT_EQ(s.energy, energy);
-    EXPECT_FLOAT_EQ(s.mean[1], float(sum_g) / (window.area * kFixedPerGrey));
-    EXPECT_EQ(stats[0].energy, 0);  // the window would leave the image
+    const WindowStatsTable stats = window_stats(packed, window);
+    EXPECT_TRUE(stats.wide_energy.empty());  // 69 x 3 values fit 32 bits
+    EXPECT_EQ(stats.energy(cx, cy), energy);
+    EXPECT_FLOAT_EQ(stats.at(cx, cy).mean[1], float(sum_g) / (window.area * kFixedPerGrey));
+    EXPECT_EQ(stats.energy(0, 0), 0);  // the window would leave the image
   }
 }
 
@@ -119,6 +119,9 @@ TEST(WindowKernel, LargeBrightWindowDoesNotOverflow) {
   gather_patch(packed.at(40, 40), spans, &patch);
   const std::int64_t expected = std::int64_t(window.area) * 3 * 4080 * 4080;
   EXPECT_EQ(window_dot(patch.data(), packed.at(40, 40), spans.data(), int(spans.size())), expected);
+  const WindowStatsTable stats = window_stats(packed, window);
+  ASSERT_FALSE(stats.wide_energy.empty());
+  EXPECT_EQ(stats.energy(40, 40), expected);
 }
 
 TEST(MatchWindow, RoundAndSquareAreas) {

@@ -67,16 +67,29 @@ void gather_patch(const std::int16_t* centre, const std::vector<PackedSpan>& spa
 [[nodiscard]] std::vector<PackedSpan> packed_spans(const MatchWindow& window,
                                                    const PackedImage& image);
 
-/// What a window's cost needs besides its dot product with the patch: one record per pixel,
-/// 32-byte aligned so that a lookup touches one cache line.
-struct alignas(32) WindowStats {
-  std::int64_t energy = 0;    ///< sum of squared values [fixed-point steps^2]
+/// What a window's cost needs besides its dot product with the patch, per pixel: 16 bytes, so
+/// that four neighbours share a cache line (the matcher's main memory traffic).
+struct alignas(16) WindowStats {
   float mean[3] = {0, 0, 0};  ///< per channel [grey levels]
+  std::uint32_t energy = 0;   ///< sum of squared values [fixed-point steps^2], if it fits
 };
 
 /// Per pixel (row-major, width x height), the stats of the window centred there; zeros where
 /// the window would leave the image. Exact integer sums; means rounded once to float.
-[[nodiscard]] std::vector<WindowStats> window_stats(const PackedImage& image,
-                                                    const MatchWindow& window);
+struct WindowStatsTable {
+  int width = 0;
+  std::vector<WindowStats> stats;
+  /// Only for windows whose sums of squares may exceed 32 bits (over 258 values): all energies.
+  std::vector<std::int64_t> wide_energy;
+  [[nodiscard]] const WindowStats& at(int x, int y) const {
+    return stats[std::size_t(y) * width + x];
+  }
+  [[nodiscard]] std::int64_t energy(int x, int y) const {
+    return wide_energy.empty() ? std::int64_t(at(x, y).energy)
+                               : wide_energy[std::size_t(y) * width + x];
+  }
+};
+
+[[nodiscard]] WindowStatsTable window_stats(const PackedImage& image, const MatchWindow& window);
 
 }  // namespace evg::mapper

@@ -8,8 +8,9 @@ namespace evg::mapper {
 struct StereoParams {
   // Interest operator.
   int max_features = 10000;    ///< features per view, over all cameras
-  int variance_radius_px = 2;  ///< colour variance over a (2r+1)^2 box [px]
-  int nms_radius_px = 2;       ///< a feature is the maximum of its (2r+1)^2 box [px]
+  int variance_radius_px = 1;  ///< colour variance over a (2r+1)^2 box [px]
+  int nms_radius_px = 1;       ///< a feature is the maximum of its (2r+1)^2 box [px]; 3x3
+                               ///< maxima of 3x3 variance fill 10,000 (5x5 of 5x5: ~4,900)
   double min_variance = 2.0;   ///< bland pixels below this are never features [grey levels^2]
   int spread_cell_px = 0;      ///< > 0: take maxima round-robin over cells of this size, strongest
                                ///< first in each, so features spread over the view [px];
