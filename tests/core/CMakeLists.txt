@@ -1,4 +1,6 @@
-evg_test(core_tests SOURCES camera_test.cpp grid_test.cpp grid_walk_test.cpp pose_test.cpp LIBS
-             evg::core evg::test_support)
-    evg_test(io_tests SOURCES grid_io_test.cpp dataset_io_test.cpp image_io_test
-                 .cpp calibration_io_test.cpp LIBS evg::io evg::test_support)
+evg_test(core_tests
+  SOURCES camera_test.cpp grid_test.cpp grid_walk_test.cpp pose_test.cpp
+  LIBS evg::core evg::test_support)
+evg_test(io_tests
+  SOURCES grid_io_test.cpp dataset_io_test.cpp image_io_test.cpp calibration_io_test.cpp
+  LIBS evg::io evg::test_support)
