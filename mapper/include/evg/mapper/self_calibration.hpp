@@ -52,7 +52,12 @@ struct SelfCalibrationParams {
   double floor_band_min_m = 0.01;  ///< each round narrows the band 3x, down to this [m]
   double floor_sigma_m = 0.005;    ///< how well a floor point's height is known [m]; 0: unused
   int iterations = 20;             ///< Levenberg-Marquardt iterations per round
-  StereoParams stereo;             ///< the matcher that finds the features
+  /// The matcher that finds the features; a few thousand are plenty to choose 1500 from.
+  StereoParams stereo = [] {
+    StereoParams p;
+    p.max_features = 3000;
+    return p;
+  }();
 
   /// Throws evg::InputError naming the bad key.
   void validate(const std::string& where = "self-calibration") const;
