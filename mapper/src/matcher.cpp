@@ -32,6 +32,7 @@ struct Strip {
   std::vector<char> visible;            // per hypothesis
   std::vector<float> cost;              // bounding box, row-major
   std::vector<int> row_lo, row_hi;      // per box row: pixels the discs reach
+  std::vector<std::int64_t> dots;       // one row's window dot products
   int x0 = 0, y0 = 0, width = 0, height = 0;
   [[nodiscard]] float& at(int x, int y) {
     return cost[std::size_t(y - y0) * width + std::size_t(x - x0)];
@@ -69,11 +70,10 @@ struct ViewKernel {
   float penalty;               // per px^2 of fine offset
   std::vector<int> disc_half;  // fine-search disc: half width of the row at dy + radius
 
-  // Window cost at pixel t of slot j [grey levels^2].
-  float cost(const FeatureWindow& a, int j, const Eigen::Vector2i& t) const {
+  // Window cost at pixel t of slot j [grey levels^2], given the window's dot product with the
+  // feature's patch.
+  float cost(const FeatureWindow& a, int j, const Eigen::Vector2i& t, std::int64_t dot) const {
     const SlotData& s = slots[j];
-    const std::int64_t dot =
-        window_dot(a.patch, s.image.at(t.x(), t.y()), s.spans.data(), int(s.spans.size()));
     const WindowStats& b = s.stats.at(t.x(), t.y());
     const std::int64_t ssd_fixed = a.energy + s.stats.energy(t.x(), t.y()) - 2 * dot;
     const float ssd = float(double(ssd_fixed) * (1.0 / (kFixedPerGrey * kFixedPerGrey)));
@@ -167,11 +167,15 @@ void cost_strip(const ViewKernel& k, const FeatureWindow& a, int slot, Strip& st
   for (int row = 0; row < kAhead; ++row) prefetch_row(row);
   for (int row = 0; row < strip.height; ++row) {
     prefetch_row(row + kAhead);
-    const int y = strip.y0 + row;
-    for (int x = strip.row_lo[row]; x <= strip.row_hi[row]; ++x) {
-      float& c = strip.at(x, y);
-      if (c == Strip::kNeeded) c = k.cost(a, slot, Eigen::Vector2i(x, y));
-    }
+    if (strip.row_lo[row] > strip.row_hi[row]) continue;  // no disc reaches this row
+    const int y = strip.y0 + row, lo = strip.row_lo[row], count = strip.row_hi[row] - lo + 1;
+    // Every pixel of the row's interval at once (the rare gaps between discs cost a little).
+    strip.dots.resize(std::size_t(count));
+    window_dot_run(a.patch, s.image.at(lo, y), s.image.channels, count, s.spans.data(),
+                   int(s.spans.size()), strip.dots.data());
+    float* c = &strip.at(lo, y);
+    for (int i = 0; i < count; ++i)
+      if (c[i] == Strip::kNeeded) c[i] = k.cost(a, slot, Eigen::Vector2i(lo + i, y), strip.dots[i]);
   }
 }
 

@@ -24,29 +24,57 @@ __attribute__((target("avx2"))) __m256i widen_add(__m256i acc64, __m256i acc32) 
   return _mm256_add_epi64(acc64, _mm256_add_epi64(lo, hi));
 }
 
-__attribute__((target("avx2"))) std::int64_t window_dot_avx2(const std::int16_t* patch,
-                                                             const std::int16_t* centre,
-                                                             const PackedSpan* spans,
-                                                             int span_count) {
-  // A madd lane holds two products of at most (255 * 16)^2 each: 32 vectors fit in int32.
-  __m256i acc32 = _mm256_setzero_si256(), acc64 = _mm256_setzero_si256();
-  int pending = 0;
-  for (int s = 0; s < span_count; ++s) {
-    const std::int16_t* b = centre + spans[s].offset;
-    const int lanes = lanes_for(spans[s].values);
-    for (int k = 0; k < lanes; k += kLanes) {
-      const __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(patch + k));
-      const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(b + k));
-      acc32 = _mm256_add_epi32(acc32, _mm256_madd_epi16(p, x));
-    }
-    patch += lanes;
-    pending += lanes / kLanes;
-    if (pending >= 32) acc64 = widen_add(acc64, acc32), acc32 = _mm256_setzero_si256(), pending = 0;
-  }
-  acc64 = widen_add(acc64, acc32);
+__attribute__((target("avx2"))) std::int64_t sum_lanes(__m256i acc64) {
   alignas(32) std::int64_t out[4];
   _mm256_store_si256(reinterpret_cast<__m256i*>(out), acc64);
   return (out[0] + out[1]) + (out[2] + out[3]);
+}
+
+// N windows `step` values apart: each patch vector loaded once for all (loads are the bound).
+// A madd lane holds two products of at most (255 * 16)^2 each: 32 vectors fit in int32 lanes,
+// then they are widened into int64.
+template <int N>
+__attribute__((target("avx2"))) void window_dot_group_avx2(const std::int16_t* patch,
+                                                           const std::int16_t* first_centre,
+                                                           std::ptrdiff_t step,
+                                                           const PackedSpan* spans, int span_count,
+                                                           std::int64_t* out) {
+  __m256i acc32[N], acc64[N];
+  for (int n = 0; n < N; ++n) acc32[n] = acc64[n] = _mm256_setzero_si256();
+  int pending = 0;
+  for (int s = 0; s < span_count; ++s) {
+    const std::int16_t* b = first_centre + spans[s].offset;
+    const int lanes = lanes_for(spans[s].values);
+    for (int k = 0; k < lanes; k += kLanes) {
+      const __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(patch + k));
+      for (int n = 0; n < N; ++n) {
+        const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(b + n * step + k));
+        acc32[n] = _mm256_add_epi32(acc32[n], _mm256_madd_epi16(p, x));
+      }
+    }
+    patch += lanes;
+    pending += lanes / kLanes;
+    if (pending >= 32) {
+      for (int n = 0; n < N; ++n)
+        acc64[n] = widen_add(acc64[n], acc32[n]), acc32[n] = _mm256_setzero_si256();
+      pending = 0;
+    }
+  }
+  for (int n = 0; n < N; ++n) out[n] = sum_lanes(widen_add(acc64[n], acc32[n]));
+}
+
+__attribute__((target("avx2"))) void window_dot_run_avx2(const std::int16_t* patch,
+                                                         const std::int16_t* first_centre,
+                                                         std::ptrdiff_t step, int count,
+                                                         const PackedSpan* spans, int span_count,
+                                                         std::int64_t* out) {
+  int i = 0;
+  for (; i + 4 <= count; i += 4)
+    window_dot_group_avx2<4>(patch, first_centre + i * step, step, spans, span_count, out + i);
+  for (; i + 2 <= count; i += 2)
+    window_dot_group_avx2<2>(patch, first_centre + i * step, step, spans, span_count, out + i);
+  for (; i < count; ++i)
+    window_dot_group_avx2<1>(patch, first_centre + i * step, step, spans, span_count, out + i);
 }
 
 bool cpu_has_avx2() {
@@ -105,9 +133,24 @@ std::int64_t window_dot_portable(const std::int16_t* patch, const std::int16_t* 
 std::int64_t window_dot(const std::int16_t* patch, const std::int16_t* centre,
                         const PackedSpan* spans, int span_count) {
 #ifdef EVG_HAVE_X86
-  if (cpu_has_avx2()) return window_dot_avx2(patch, centre, spans, span_count);
+  if (cpu_has_avx2()) {
+    std::int64_t out = 0;
+    window_dot_group_avx2<1>(patch, centre, 0, spans, span_count, &out);
+    return out;
+  }
 #endif
   return window_dot_portable(patch, centre, spans, span_count);
+}
+
+void window_dot_run(const std::int16_t* patch, const std::int16_t* first_centre,
+                    std::ptrdiff_t step, int count, const PackedSpan* spans, int span_count,
+                    std::int64_t* out) {
+#ifdef EVG_HAVE_X86
+  if (cpu_has_avx2())
+    return window_dot_run_avx2(patch, first_centre, step, count, spans, span_count, out);
+#endif
+  for (int i = 0; i < count; ++i)
+    out[i] = window_dot_portable(patch, first_centre + i * step, spans, span_count);
 }
 
 const char* window_dot_isa() {

@@ -100,6 +100,12 @@ TEST(WindowKernel, VectorisedEqualsPortableAndExact) {
     const std::int16_t* centre = packed.at(cx, cy);
     EXPECT_EQ(window_dot(patch.data(), centre, spans.data(), int(spans.size())), exact);
     EXPECT_EQ(window_dot_portable(patch.data(), centre, spans.data(), int(spans.size())), exact);
+    std::int64_t run[6];  // the run kernel (four at once, then singles) up to the last centre
+    window_dot_run(patch.data(), packed.at(cx - 5, cy), 3, 6, spans.data(), int(spans.size()), run);
+    for (int i = 0; i < 6; ++i)
+      EXPECT_EQ(run[i], window_dot_portable(patch.data(), packed.at(cx - 5 + i, cy), spans.data(),
+                                            int(spans.size())));
+    EXPECT_EQ(run[5], exact);
     const WindowStatsTable stats = window_stats(packed, window);
     EXPECT_TRUE(stats.wide_energy.empty());  // 69 x 3 values fit 32 bits
     EXPECT_EQ(stats.energy(cx, cy), energy);
@@ -119,6 +125,9 @@ TEST(WindowKernel, LargeBrightWindowDoesNotOverflow) {
   gather_patch(packed.at(40, 40), spans, &patch);
   const std::int64_t expected = std::int64_t(window.area) * 3 * 4080 * 4080;
   EXPECT_EQ(window_dot(patch.data(), packed.at(40, 40), spans.data(), int(spans.size())), expected);
+  std::int64_t run[5];
+  window_dot_run(patch.data(), packed.at(38, 40), 3, 5, spans.data(), int(spans.size()), run);
+  for (const std::int64_t r : run) EXPECT_EQ(r, expected);
   const WindowStatsTable stats = window_stats(packed, window);
   ASSERT_FALSE(stats.wide_energy.empty());
   EXPECT_EQ(stats.energy(40, 40), expected);

@@ -55,6 +55,12 @@ void gather_patch(const std::int16_t* centre, const std::vector<PackedSpan>& spa
 [[nodiscard]] std::int64_t window_dot(const std::int16_t* patch, const std::int16_t* centre,
                                       const PackedSpan* spans, int span_count);
 
+/// window_dot() for `count` windows whose centres lie `step` values apart (one image row's
+/// run of pixels), into out[0 .. count-1]: one call per run keeps the kernel's loop hot.
+void window_dot_run(const std::int16_t* patch, const std::int16_t* first_centre,
+                    std::ptrdiff_t step, int count, const PackedSpan* spans, int span_count,
+                    std::int64_t* out);
+
 /// The portable version, always available (tests compare the two).
 [[nodiscard]] std::int64_t window_dot_portable(const std::int16_t* patch,
                                                const std::int16_t* centre, const PackedSpan* spans,
