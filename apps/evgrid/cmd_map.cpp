@@ -1,5 +1,6 @@
-// evgrid map: range every ground view of a data set with the stereo front end and accumulate
-// the sensor model's evidence cones into a float log-odds grid of the data set's shape.
+// evgrid map: range every ground view of a data set with the stereo front end (or read the
+// ranges `evgrid stereo` wrote) and accumulate the sensor model's evidence cones into a float
+// log-odds grid of the data set's shape.
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "evg/io/grid_io.hpp"
 #include "evg/mapper/map_builder.hpp"
 #include "evg/mapper/map_builder_peer.hpp"
+#include "evg/mapper/ranges_io.hpp"
 #include "evg/mapper/sensor_model.hpp"
 #include "evg/mapper/stereo.hpp"
 #include "terminal.hpp"
@@ -17,7 +19,7 @@ namespace evg::app {
 namespace {
 
 struct MapArgs {
-  std::string dataset_dir, out, model_path, views, save_model, peer_out;
+  std::string dataset_dir, out, model_path, views, save_model, peer_out, ranges;
   std::string prior_probe = "off";
 };
 
@@ -46,6 +48,38 @@ void print_summary(const DenseGrid<float>& grid, const mapper::MapStats& stats) 
               th.occupied, empty, th.empty, grid.size() - occupied - empty, grid.size());
 }
 
+// The ranged views of a ranges file that `views` (data set indices) names, in that order.
+std::vector<mapper::ViewRanges> select_ranged_views(const io::Dataset& dataset,
+                                                    const std::vector<std::size_t>& views,
+                                                    const std::string& path) {
+  mapper::RangesFile file = mapper::read_ranges(path);
+  std::vector<mapper::ViewRanges> out;
+  for (std::size_t v : views) {
+    const std::string& id = dataset.views[v].id;
+    auto it = std::find_if(file.views.begin(), file.views.end(),
+                           [&](const mapper::ViewRanges& r) { return r.view_id == id; });
+    if (it == file.views.end())
+      throw InputError(path, 0, "--ranges", "holds no ranges of view '" + id + "'");
+    out.push_back(std::move(*it));
+  }
+  return out;
+}
+
+mapper::MapStats map_from_ranges(const MapArgs& a, const io::Dataset& dataset,
+                                 const std::vector<std::size_t>& views,
+                                 const mapper::SensorModel& model,
+                                 const mapper::MapOptions& options) {
+  if (!a.peer_out.empty())
+    throw InputError("", 0, "--peer-octomap", "cannot be combined with --ranges");
+  const std::vector<mapper::ViewRanges> ranged = select_ranged_views(dataset, views, a.ranges);
+  mapper::MapStats stats;
+  const DenseGrid<float> grid = mapper::build_map_from_ranges(
+      dataset.grid, dataset.rig, ranged, model, options, progress_printer(), &stats);
+  io::write_grid(a.out, grid);
+  print_summary(grid, stats);
+  return stats;
+}
+
 void run_map(const MapArgs& a) {
   const io::Dataset dataset = io::read_dataset(a.dataset_dir);
   const mapper::SensorModel model =
@@ -59,6 +93,12 @@ void run_map(const MapArgs& a) {
   std::fprintf(stderr, "mapping %zu views of %s into %dx%dx%d cells, Prior Probe %s\n",
                views.size(), a.dataset_dir.c_str(), dataset.grid.dims.x(), dataset.grid.dims.y(),
                dataset.grid.dims.z(), options.prior_probe ? "on" : "off");
+  if (!a.ranges.empty()) {
+    map_from_ranges(a, dataset, views, model, options);
+    if (!a.save_model.empty()) mapper::save_sensor_model(a.save_model, model);
+    std::printf("wrote %s\n", a.out.c_str());
+    return;
+  }
   std::vector<mapper::PeerCloud> peer;  // the OctoMap peer gets the same best-range points
   if (!a.peer_out.empty()) {
     auto stereo = std::make_shared<mapper::StereoRanger>(dataset.rig, options.stereo);
@@ -97,6 +137,9 @@ const RegisterCommand kMap{
                       "(default: all ground views)");
        sub.add_option("--prior-probe", a->prior_probe, "on|off: the prior from the grid's evidence")
            ->default_val("off");
+       sub.add_option("--ranges", a->ranges,
+                      "map the ranges an `evgrid stereo` run wrote (.evr) instead of running "
+                      "stereo; it must hold every view mapped");
        sub.add_option("--save-model", a->save_model, "also write the sensor model used (JSON)");
        sub.add_option("--peer-octomap", a->peer_out,
                       "also insert the best range of each feature into an OctoMap OcTree at the "

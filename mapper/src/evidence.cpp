@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "evg/core/error.hpp"
 
@@ -46,23 +47,35 @@ const NormalTables& normal_tables() {
   return tables;
 }
 
-double half_width(const SensorModel& m, double cell, double tan_half_angle, double t,
-                  double scale) {
-  return std::max(m.min_half_width_cells * cell, scale * t * tan_half_angle);
+// A peak's occupied amplitude and empty weight: both fall with its range uncertainty.
+double occupied_amplitude(const SensorModel& m, const RangePeak& p) {
+  return m.occupied_weight * p.probability *
+         std::pow(m.range_sigma_min_m / p.sigma, m.occupied_sharpness);
+}
+double empty_amplitude(const SensorModel& m, const RangePeak& p) {
+  return m.empty_weight * p.probability *
+         std::pow(m.range_sigma_min_m / p.sigma, m.empty_sharpness);
+}
+
+double half_width(double min_cells, double cell, double tan_half_angle, double t, double scale) {
+  return std::max(min_cells * cell, scale * t * tan_half_angle);
 }
 
 // The farthest any part of the cone reaches sideways from its axis [m].
 double lateral_reach(const EvidenceRay& ray, const SensorModel& m, double cell) {
   const double scale = std::max(1.0, m.occupied_lateral_scale);
-  return half_width(m, cell, ray.tan_half_angle, ray.t_end, scale) + m.lateral_edge_cells * cell;
+  const double min_cells = std::max(m.min_half_width_cells, m.empty_min_half_width_cells);
+  return half_width(min_cells, cell, ray.tan_half_angle, ray.t_end, scale) +
+         m.lateral_edge_cells * cell;
 }
 
 // Cell value from the backbone components at t and the distance rho from the axis.
 double cone_value(const EvidenceRay& ray, const SensorModel& m, double cell, double t, double rho,
                   const BackboneSample& b) {
   const double edge = m.lateral_edge_cells * cell;
-  const double w_occ = half_width(m, cell, ray.tan_half_angle, t, m.occupied_lateral_scale);
-  const double w_emp = half_width(m, cell, ray.tan_half_angle, t, 1.0);
+  const double w_occ =
+      half_width(m.min_half_width_cells, cell, ray.tan_half_angle, t, m.occupied_lateral_scale);
+  const double w_emp = half_width(m.empty_min_half_width_cells, cell, ray.tan_half_angle, t, 1.0);
   return b.occupied * lateral_weight(rho, w_occ, edge) - b.empty * lateral_weight(rho, w_emp, edge);
 }
 
@@ -91,20 +104,19 @@ BackboneTable tabulate(const EvidenceRay& ray, const SensorModel& m, double step
   std::vector<double> empty_start(n + 1, 0.0);  // prefix sums of saturated empty weight
   const NormalTables& nt = normal_tables();
   for (const RangePeak& p : ray.peaks) {
-    const double amp = m.occupied_weight * p.probability *
-                       std::pow(m.range_sigma_min_m / p.sigma, m.occupied_sharpness);
+    const double amp = occupied_amplitude(m, p), emp = empty_amplitude(m, p);
     const double centre = p.range - m.empty_margin_sigmas * p.sigma;
     const double lo = std::min(p.range, centre) - 6.0 * p.sigma;
     const double hi = std::max(p.range + kSigmaReach * p.sigma, centre + 6.0 * p.sigma);
     const int i_lo = std::clamp(int(std::floor((lo - tab.t0) / step)), 0, n);
     const int i_hi = std::clamp(int(std::ceil((hi - tab.t0) / step)) + 1, 0, n);
-    empty_start[0] += m.empty_weight * p.probability;
-    empty_start[i_lo] -= m.empty_weight * p.probability;
+    empty_start[0] += emp;
+    empty_start[i_lo] -= emp;
     for (int i = i_lo; i < i_hi; ++i) {
       const double t = tab.t0 + i * step;
       const double z = (t - p.range) / p.sigma;
       if (std::abs(z) <= kSigmaReach) tab.occupied[i] += float(amp * nt.gauss(z));
-      tab.empty[i] += float(m.empty_weight * p.probability * nt.cdf((centre - t) / p.sigma));
+      tab.empty[i] += float(emp * nt.cdf((centre - t) / p.sigma));
     }
   }
   double running = 0;
@@ -190,6 +202,18 @@ std::vector<RayGeometry> ray_geometry(const Rig& rig) {
   return out;
 }
 
+double uniqueness(const RangedFeature& f) {
+  if (f.best < 0 || std::size_t(f.best) >= f.costs.size()) return 0.0;
+  const std::size_t best = std::size_t(f.best);
+  double second = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < f.costs.size(); ++k)
+    if (k + kPeakHalfWidth < best || k > best + kPeakHalfWidth)
+      if (std::isfinite(f.costs[k])) second = std::min(second, double(f.costs[k]));
+  const double c1 = std::max(0.0, double(f.costs[best]));
+  if (!std::isfinite(second)) return std::numeric_limits<double>::infinity();
+  return c1 > 0 ? second / c1 - 1.0 : std::numeric_limits<double>::infinity();
+}
+
 EvidenceRay make_evidence_ray(const RangedFeature& f, const std::vector<double>& probability,
                               const RayGeometry& g, const SensorModel& m) {
   EvidenceRay ray;
@@ -197,6 +221,7 @@ EvidenceRay make_evidence_ray(const RangedFeature& f, const std::vector<double>&
   const auto top = std::max_element(probability.begin(), probability.end());
   const std::size_t k_top = std::size_t(top - probability.begin());
   if (!(*top > 0) || *top < m.min_peak_probability || f.ranges[k_top] > m.max_range_m) return ray;
+  if (m.min_uniqueness > 0 && uniqueness(f) < m.min_uniqueness) return ray;
   const double dnorm = f.direction_world.norm();
   if (!(dnorm > 0)) return ray;
   ray.origin_world = f.origin_world;
@@ -219,11 +244,8 @@ BackboneSample backbone_at(const EvidenceRay& ray, double t, const SensorModel& 
   if (t < ray.t_begin || t > ray.t_end) return b;
   for (const RangePeak& p : ray.peaks) {
     const double z = (t - p.range) / p.sigma;
-    if (std::abs(z) <= kSigmaReach)
-      b.occupied += m.occupied_weight * p.probability *
-                    std::pow(m.range_sigma_min_m / p.sigma, m.occupied_sharpness) *
-                    std::exp(-0.5 * z * z);
-    b.empty += m.empty_weight * p.probability *
+    if (std::abs(z) <= kSigmaReach) b.occupied += occupied_amplitude(m, p) * std::exp(-0.5 * z * z);
+    b.empty += empty_amplitude(m, p) *
                normal_cdf((p.range - m.empty_margin_sigmas * p.sigma - t) / p.sigma);
   }
   return b;

@@ -53,11 +53,11 @@ TEST(EvidenceCone, OccupiedAtThePeakEmptyBeforeNothingBeyond) {
   const double sigma = std::max(m.range_sigma_min_m, m.range_sigma_px * 4.0 / (554.0 * 0.12));
   const double peak =
       m.occupied_weight * std::pow(m.range_sigma_min_m / sigma, m.occupied_sharpness);
-  EXPECT_NEAR(at(2.0),
-              peak - m.empty_weight * 0.5 * std::erfc(m.empty_margin_sigmas / std::sqrt(2.0)),
+  const double empty = m.empty_weight * std::pow(m.range_sigma_min_m / sigma, m.empty_sharpness);
+  EXPECT_NEAR(at(2.0), peak - empty * 0.5 * std::erfc(m.empty_margin_sigmas / std::sqrt(2.0)),
               0.02 * peak);
-  EXPECT_NEAR(at(1.0), -m.empty_weight, 1e-3);
-  EXPECT_NEAR(at(0.3), -m.empty_weight, 1e-3);
+  EXPECT_NEAR(at(1.0), -empty, 1e-3);
+  EXPECT_NEAR(at(0.3), -empty, 1e-3);
   EXPECT_EQ(at(0.1), 0.0f);  // inside min_range_m
   EXPECT_EQ(at(2.0 + 5 * sigma), 0.0f);
   // The peak is the maximum along the axis.
@@ -74,6 +74,7 @@ TEST(EvidenceCone, FastMatchesReferenceOnRandomRays) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   SensorModel m;
   m.cone_half_width_px = 6.0;  // wide enough to exercise the cross-section
+  m.min_uniqueness = 0.0;      // the curves below are flat: keep them
   for (int trial = 0; trial < 40; ++trial) {
     const Vec3 o(0.3 + 0.3 * u(rng), 0.2 * u(rng), 0.6 + 0.2 * u(rng));
     Vec3 d(1.0, 0.8 * u(rng), 0.5 * u(rng));
@@ -135,6 +136,78 @@ TEST(EvidenceCone, SkipsFarAndUnsureRays) {
   m.min_peak_probability = 0.95;
   EXPECT_TRUE(make_evidence_ray(f, {0.9, 0.1}, {554, 0.12}, m).empty());
   EXPECT_FALSE(make_evidence_ray(f, {0.96, 0.04}, {554, 0.12}, m).empty());
+}
+
+// A curve with a dip at `best` (cost 100) and a second dip of cost `second` at index 8.
+RangedFeature two_dip_curve(int best, float second) {
+  RangedFeature f;
+  f.direction_world = Vec3::UnitX();
+  for (int k = 0; k < 12; ++k) {
+    f.ranges.push_back(0.5f + 0.1f * k);
+    f.costs.push_back(1000.0f);
+  }
+  f.costs[best] = 100.0f;
+  f.costs[best + 1] = 101.0f;  // the best dip's own flank does not count as a rival
+  f.costs[8] = second;
+  f.best = best;
+  return f;
+}
+
+TEST(EvidenceCone, UniquenessComparesTheBestDipWithTheRunnerUp) {
+  EXPECT_NEAR(uniqueness(two_dip_curve(2, 150.0f)), 0.5, 1e-6);
+  EXPECT_NEAR(uniqueness(two_dip_curve(2, 100.0f)), 0.0, 1e-6);
+  EXPECT_NEAR(uniqueness(two_dip_curve(6, 1000.0f)), 9.0, 1e-6);  // index 8 is its own flank
+  RangedFeature none = two_dip_curve(2, 150.0f);
+  none.best = -1;
+  EXPECT_EQ(uniqueness(none), 0.0);
+}
+
+TEST(EvidenceCone, SkipsAmbiguousCurves) {
+  SensorModel m;
+  m.min_uniqueness = 0.2;
+  const std::vector<double> p = [] {
+    std::vector<double> v(12, 0.0);
+    v[2] = 1.0;
+    return v;
+  }();
+  EXPECT_TRUE(make_evidence_ray(two_dip_curve(2, 110.0f), p, {554, 0.12}, m).empty());
+  EXPECT_FALSE(make_evidence_ray(two_dip_curve(2, 130.0f), p, {554, 0.12}, m).empty());
+  m.min_uniqueness = 0.0;  // off
+  EXPECT_FALSE(make_evidence_ray(two_dip_curve(2, 100.0f), p, {554, 0.12}, m).empty());
+}
+
+TEST(EvidenceCone, EmptyEvidenceOfAnUncertainPeakIsWeaker) {
+  SensorModel m;
+  m.empty_sharpness = 1.0;
+  const Vec3 o(0.01, 0.01, 0.61);
+  const double near_sigma = m.range_sigma_min_m, far_r = 3.0;
+  const double far_sigma = m.range_sigma_px * far_r * far_r / (554.0 * 0.12);
+  EXPECT_NEAR(backbone_at(certain_ray(o, Vec3::UnitX(), 1.0, m), 0.5, m).empty,
+              m.empty_weight * m.range_sigma_min_m / near_sigma, 1e-6);
+  EXPECT_NEAR(backbone_at(certain_ray(o, Vec3::UnitX(), far_r, m), 0.5, m).empty,
+              m.empty_weight * m.range_sigma_min_m / far_sigma, 1e-6);
+}
+
+TEST(EvidenceCone, NarrowEmptyPartSparesNeighbouringCells) {
+  SensorModel m;
+  m.empty_min_half_width_cells = 0.0;
+  m.lateral_edge_cells = 0.5;
+  const GridSpec spec = test_grid();
+  const Vec3 o(0.01, 0.01, 0.61);  // the axis runs along cell centres
+  std::vector<CellEvidence> ev;
+  rasterise_cone(certain_ray(o, Vec3::UnitX(), 1.0, m), m, spec, ev);
+  const auto cells = as_map(ev);
+  auto at = [&](const Vec3& p) {
+    const auto it = cells.find(std::uint32_t(spec.linear(spec.cell_of(p))));
+    return it == cells.end() ? 0.0f : it->second;
+  };
+  EXPECT_LT(at(o + Vec3(0.5, 0, 0)), -0.9 * m.empty_weight);  // on the axis: carved
+  EXPECT_EQ(at(o + Vec3(0.5, 0.02, 0)), 0.0f);  // one cell beside it, before the peak: spared
+  EXPECT_GT(at(o + Vec3(1.0, 0.02, 0)), 0.0f);  // the occupied part keeps its width
+  m.empty_min_half_width_cells = m.min_half_width_cells;
+  ev.clear();
+  rasterise_cone(certain_ray(o, Vec3::UnitX(), 1.0, m), m, spec, ev);
+  EXPECT_LT(as_map(ev)[std::uint32_t(spec.linear(spec.cell_of(o + Vec3(0.5, 0.02, 0))))], 0.0f);
 }
 
 TEST(EvidenceCone, ApplyClampsCells) {

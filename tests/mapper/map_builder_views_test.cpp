@@ -61,20 +61,23 @@ ViewRanges wall_view(const Vec3& origin, unsigned seed, double wrong) {
 
 Rig test_rig() { return make_equilateral_rig(EquilateralRigParams()); }
 
-std::vector<ViewRanges> wall_views() {
+std::vector<ViewRanges> wall_views(int count = 4) {
   std::vector<ViewRanges> views;
-  for (int i = 0; i < 4; ++i)
-    views.push_back(wall_view(Vec3(0.3, -0.3 + 0.2 * i, 0.45), 10 + i, 0.1));
+  for (int i = 0; i < count; ++i)
+    views.push_back(
+        wall_view(Vec3(0.3, -0.3 + 0.6 * i / std::max(1, count - 1), 0.45), 10 + i, 0.1));
   return views;
 }
 
 TEST(MapBuilderViews, WallIsOccupiedAndTheSpaceInFrontEmpty) {
   const SensorModel m;
   MapStats stats;
+  // Eight views: empty evidence is weak per ray (a wrong far range must not carve a surface
+  // in one glance), so free space needs a few views to become empty.
   const auto g =
-      build_map_from_ranges(wall_grid(), test_rig(), wall_views(), m, MapOptions(), {}, &stats);
-  EXPECT_EQ(stats.views, 4u);
-  EXPECT_GT(stats.rays_added, 3000u);
+      build_map_from_ranges(wall_grid(), test_rig(), wall_views(8), m, MapOptions(), {}, &stats);
+  EXPECT_EQ(stats.views, 8u);
+  EXPECT_GT(stats.rays_added, 6000u);
   const Thresholds th;
   std::size_t wall_occ = 0, wall_seen = 0, front_empty = 0, front_seen = 0, front_occ = 0;
   for (int k = 0; k < 48; ++k)

@@ -5,6 +5,7 @@
 // cone is its rotation about the ray. rasterise_cone() is the fast kernel (slices along the
 // ray's major axis, tabulated backbone); rasterise_cone_reference() the plain one it is tested
 // against (every cell of the cone's bounding box, analytic backbone).
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -41,6 +42,14 @@ struct EvidenceRay {
   double t_end = 0;               ///< and ends here [m]
   [[nodiscard]] bool empty() const { return peaks.empty() || !(t_end > t_begin); }
 };
+
+/// Hypotheses either side of the best one that belong to its dip of the cost curve (the
+/// matcher's +-2-pixel search makes neighbouring hypotheses share one surface).
+inline constexpr std::size_t kPeakHalfWidth = 2;
+
+/// The curve's uniqueness: its lowest cost outside the best hypothesis's peak over the best
+/// cost, minus 1 (infinite when nothing lies outside, or the best cost is 0; 0 without a best).
+[[nodiscard]] double uniqueness(const RangedFeature& feature);
 
 /// Builds the ray from a feature and its posterior; hypotheses below 1e-4 of the largest
 /// probability are dropped. Returns an empty ray when the feature is skipped

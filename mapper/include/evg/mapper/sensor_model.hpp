@@ -12,6 +12,7 @@ struct SensorModel {
   int histogram_bins = 16;            ///< H: bins of the curve's own cost histogram
   double prior_far_bias = 0.5;        ///< default prior P(D=k) ~ 1 + bias * k / (n - 1) [1]
   double min_peak_probability = 0.0;  ///< rays whose best P(D=k) is below this are skipped [1]
+  double min_uniqueness = 0.1;  ///< skip rays whose second minimum cost is < (1 + this) x best [1]
 
   // Range uncertainty along the ray: sigma_r = range_sigma_px * r^2 / (f b), floored.
   double range_sigma_px = 0.5;      ///< disparity uncertainty [px]
@@ -19,15 +20,17 @@ struct SensorModel {
   double occupied_sharpness = 1.0;  ///< occupied peak scales as (sigma_min / sigma_r)^this [1]
 
   // Evidence amplitudes (log-odds).
-  double occupied_weight = 1.5;      ///< log-odds added at a certain, sharp range peak [1]
-  double empty_weight = 0.4;         ///< log-odds removed where the surface is surely beyond [1]
-  double empty_margin_sigmas = 1.5;  ///< empty evidence stops this many sigma_r before a peak
+  double occupied_weight = 1.5;       ///< log-odds added at a certain, sharp range peak [1]
+  double empty_weight = 0.2;          ///< log-odds removed where the surface is surely beyond [1]
+  double empty_margin_sigmas = 1.25;  ///< empty evidence stops this many sigma_r before a peak
+  double empty_sharpness = 0.0;  ///< a peak's empty evidence scales as (sigma_min / sigma_r)^this
 
   // Cross-section and cone.
   double cone_half_width_px = 1.0;      ///< cone half angle, in interest-camera pixels [px]
   double occupied_lateral_scale = 1.5;  ///< occupied part of the cross-section is this much wider
-  double min_half_width_cells = 0.75;   ///< half width never below this [cells]
-  double lateral_edge_cells = 0.5;      ///< soft edge: weight falls from 1 to 0 over this [cells]
+  double min_half_width_cells = 0.75;   ///< occupied part's half width never below this [cells]
+  double empty_min_half_width_cells = 0.75;  ///< empty part's half width never below this [cells]
+  double lateral_edge_cells = 0.5;  ///< soft edge: weight falls from 1 to 0 over this [cells]
 
   // Range limits.
   double min_range_m = 0.15;  ///< no evidence nearer than this to the camera [m]
