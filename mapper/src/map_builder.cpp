@@ -75,12 +75,12 @@ MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const
   stats.views = 1;
   for (const EvidenceRay& r : rays) (r.empty() ? stats.rays_skipped : stats.rays_added)++;
   const float clamp = float(model.cell_clamp);
-  for (std::size_t start = 0; start < rays.size(); start += options.batch_rays) {
-    const std::size_t end = std::min(rays.size(), start + options.batch_rays);
-    const std::size_t tasks = (end - start + kRaysPerTask - 1) / kRaysPerTask;
+  for (std::size_t first = 0; first < rays.size(); first += options.batch_rays) {
+    const std::size_t end = std::min(rays.size(), first + options.batch_rays);
+    const std::size_t tasks = (end - first + kRaysPerTask - 1) / kRaysPerTask;
     std::vector<std::vector<CellEvidence>> buffers(tasks);
     tbb::parallel_for(std::size_t(0), tasks, [&](std::size_t t) {
-      const std::size_t a = start + t * kRaysPerTask, b = std::min(end, a + kRaysPerTask);
+      const std::size_t a = first + t * kRaysPerTask, b = std::min(end, a + kRaysPerTask);
       for (std::size_t i = a; i < b; ++i) rasterise_cone(rays[i], model, grid.spec(), buffers[t]);
     });
     for (const auto& buffer : buffers) {  // in ray order: deterministic sums and clamps
