@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "calibration_option.hpp"
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
@@ -18,6 +19,7 @@ namespace evg::app {
 namespace {
 
 struct LearnArgs {
+  std::string calibration;
   std::string dataset_dir, out, views, start_model, checkpoint, ranges, stereo_ranges, curve,
       params;
   std::string algorithm = "bobyqa";
@@ -111,7 +113,7 @@ void print_evaluation(const mapper::LearnEvaluation& e, std::size_t i, bool resu
 
 void run_learn(const LearnArgs& a) {
   const mapper::LearnOptions options = learn_options(a);
-  const io::Dataset ds = io::read_dataset(a.dataset_dir);
+  const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration);
   const std::vector<std::size_t> views =
       a.views.empty() ? mapper::ground_views(ds) : mapper::parse_view_list(ds, a.views);
   const mapper::SensorModel start =
@@ -158,6 +160,7 @@ void setup(CLI::App& sub) {
   auto a = std::make_shared<LearnArgs>();
   sub.add_option("dataset", a->dataset_dir, "data set directory")->required();
   sub.add_option("--out", a->out, "learned sensor model (JSON)")->required();
+  add_calibration_option(sub, a->calibration);
   sub.add_option("--views", a->views, "learning views: indices, ranges a-b or ids");
   sub.add_option("--max-evals", a->max_evals, "criterion evaluations, resumed ones included");
   sub.add_flag("--resume", a->resume, "replay the checkpoint and continue");

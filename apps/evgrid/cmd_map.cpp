@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "calibration_option.hpp"
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
@@ -19,7 +20,7 @@ namespace evg::app {
 namespace {
 
 struct MapArgs {
-  std::string dataset_dir, out, model_path, views, save_model, peer_out, ranges;
+  std::string dataset_dir, out, model_path, views, save_model, peer_out, ranges, calibration;
   std::string prior_probe = "off";
 };
 
@@ -81,7 +82,7 @@ mapper::MapStats map_from_ranges(const MapArgs& a, const io::Dataset& dataset,
 }
 
 void run_map(const MapArgs& a) {
-  const io::Dataset dataset = io::read_dataset(a.dataset_dir);
+  const io::Dataset dataset = read_dataset_calibrated(a.dataset_dir, a.calibration);
   const mapper::SensorModel model =
       a.model_path.empty() ? mapper::SensorModel() : mapper::load_sensor_model(a.model_path);
   mapper::MapOptions options;
@@ -131,6 +132,7 @@ const RegisterCommand kMap{
        auto a = std::make_shared<MapArgs>();
        sub.add_option("dataset", a->dataset_dir, "data set directory")->required();
        sub.add_option("--out", a->out, "grid file to write (.evg)")->required();
+       add_calibration_option(sub, a->calibration);
        sub.add_option("--model", a->model_path, "sensor model JSON (default: the hand-set model)");
        sub.add_option("--views", a->views,
                       "views to map: indices, ranges a-b or ids "

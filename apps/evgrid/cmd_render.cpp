@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "calibration_option.hpp"
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
@@ -19,6 +20,7 @@ namespace {
 
 struct RenderArgs {
   std::string grid_path, dataset_dir, colours_path, colours_out, views, plan_out, runthrough_dir;
+  std::string calibration;
   std::string out_dir = ".";
   std::vector<std::string> panoramas;
   std::vector<std::string> heights{"mouse", "knee", "eye"};
@@ -34,7 +36,7 @@ io::SparseColours colours_for(const RenderArgs& a, const DenseGrid<float>& grid)
     std::fprintf(stderr, "colours from %s\n", path.c_str());
     return io::read_colours(path);
   }
-  const io::Dataset ds = io::read_dataset(a.dataset_dir);
+  const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration);
   mapper::ColourSourceSelection sel;
   sel.include_overhead = !a.no_overhead;
   if (!a.views.empty())
@@ -85,7 +87,7 @@ void run_render(const RenderArgs& a) {
   if (!a.runthrough_dir.empty()) {
     if (a.dataset_dir.empty())
       throw InputError("", 0, "--runthrough", "needs --dataset for the traverse");
-    const io::Dataset ds = io::read_dataset(a.dataset_dir);
+    const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration);
     std::filesystem::create_directories(a.runthrough_dir);
     for (const std::string& name : a.heights) {
       const auto sp = mapper::traverse_standpoints(ds, height_of(name, {}), a.between);
@@ -104,6 +106,7 @@ void setup(CLI::App& sub) {
   auto a = std::make_shared<RenderArgs>();
   sub.add_option("grid", a->grid_path, "evidence grid (.evg, float log-odds)")->required();
   sub.add_option("--dataset", a->dataset_dir, "colour from this data set's plain images");
+  add_calibration_option(sub, a->calibration);
   sub.add_option("--views", a->views, "ground views to colour from (default: all)");
   sub.add_flag("--no-overhead", a->no_overhead, "do not colour from the overhead views");
   sub.add_option("--colours", a->colours_path, "colour file (default: GRID's .colour.evc)");

@@ -42,7 +42,7 @@ struct RigCorrespondence {
 struct SelfCalibrationParams {
   int views = 16;                  ///< views used, spread evenly over the run
   int features_per_view = 1500;    ///< most distinctive matches kept per view
-  int rounds = 2;                  ///< match -> refine -> match again with the refined rig
+  int rounds = 3;                  ///< match -> refine -> match again with the refined rig
   int search_radius_px = 3;        ///< 2-D search around the best range's projection [px]
   double distinct_ratio = 0.6;     ///< best cost below this x the best cost elsewhere [1]
   double cost_quantile = 0.5;      ///< only matches at most the view's cost at this quantile [1]

@@ -21,7 +21,7 @@ struct StereoParams {
   bool colour = true;            ///< false: match the grey image only (ablation)
   double mean_clip = 20.0;       ///< clip of the patch-mean difference [grey levels]; 0: plain SSD
   int fine_radius_px = 2;        ///< fine search radius around the nominal track [px]; 0: none
-  double fine_penalty = 0.25;    ///< cost per px^2 of fine-search offset [grey levels^2]
+  double fine_penalty = 10.0;    ///< cost per px^2 of fine-search offset [grey levels^2]
   // Range hypotheses along the interest camera's ray.
   double step_px = 1.0;       ///< hypothesis step in the fastest-moving other camera [px]
   double voxel_m = 0.02;      ///< smallest step, reached at very short range [m]
