@@ -1,5 +1,6 @@
-// Colour projection: the z-buffer splat kernel against the ray-walk reference on one corridor
-// grid (floor, two side walls, an end wall; 2 cm cells) seen by 6 cameras of 320 x 240.
+// Colour projection: the brick-skipping ray cast against the cell-by-cell ray-walk reference
+// on one corridor grid (floor, two side walls, an end wall, 2 cm cells; a sprinkle of stray
+// cells in the air, as stereo leaves them) seen by 6 cameras of 320 x 240.
 #include <benchmark/benchmark.h>
 
 #include "evg/mapper/colour.hpp"
@@ -24,7 +25,9 @@ DenseGrid<float> corridor_grid() {
     for (int j = 0; j < s.dims.y(); ++j)
       for (int i = 0; i < s.dims.x(); ++i) {
         const bool wall = j < 3 || j >= s.dims.y() - 3 || i >= s.dims.x() - 3 || k < 2;
-        if (wall) g.at(CellIndex(i, j, k)) = 2.0f;
+        const bool stray = (std::size_t(i) * 73856093u ^ std::size_t(j) * 19349663u ^
+                            std::size_t(k) * 83492791u) % 4096 == 0;
+        if (wall || stray) g.at(CellIndex(i, j, k)) = 2.0f;
       }
   return g;
 }
@@ -48,13 +51,13 @@ const Corridor& corridor() {
   return c;
 }
 
-void BM_ColourSplat(benchmark::State& state) {
+void BM_ColourFast(benchmark::State& state) {
   mapper::ColourOptions o;
   o.pixel_stride = int(state.range(0));
   for (auto _ : state)
     benchmark::DoNotOptimize(mapper::project_colours(corridor().grid, corridor().sources, o));
 }
-BENCHMARK(BM_ColourSplat)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ColourFast)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_ColourReference(benchmark::State& state) {
   mapper::ColourOptions o;

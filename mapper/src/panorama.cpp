@@ -1,4 +1,5 @@
-// Cylindrical panoramas, ray-cast cell by cell with evg::walk_segment, and runthroughs.
+// Cylindrical panoramas, ray-cast through the grid's opaque bricks (the reference walks cell by
+// cell with evg::walk_segment), and runthroughs.
 #include "evg/mapper/panorama.hpp"
 
 #include <tbb/parallel_for.h>
@@ -10,11 +11,12 @@
 #include "evg/core/grid_walk.hpp"
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/image_io.hpp"
+#include "evg/mapper/colour_bricks.hpp"
 
 namespace evg::mapper {
 namespace {
 
-/// Colour of the first opaque cell along the ray.
+/// Colour of the first opaque cell along the ray, cell by cell (the reference).
 Rgb8 cast(const ColouredGrid& grid, const Vec3& from, const Vec3& dir, const PanoramaOptions& o) {
   Rgb8 out = o.background;
   walk_segment(grid.spec(), from, from + dir * o.max_range_m,
@@ -24,6 +26,32 @@ Rgb8 cast(const ColouredGrid& grid, const Vec3& from, const Vec3& dir, const Pan
                  return false;
                });
   return out;
+}
+
+/// The panorama's pixel rays, each coloured by `cast(p_world, dir)`.
+template <class Cast>
+ImageU8 render(const Standpoint& at, const PanoramaOptions& o, const Cast& cast_ray) {
+  o.validate();
+  ImageU8 img(o.width, o.height, 3);
+  const double top = std::tan(o.vfov_rad / 2);
+  tbb::parallel_for(0, o.height, [&](int r) {
+    const double h = top * (1.0 - 2.0 * (r + 0.5) / o.height);
+    for (int c = 0; c < o.width; ++c) {
+      const double azimuth = at.yaw_rad + o.hfov_rad / 2 - (c + 0.5) * o.hfov_rad / o.width;
+      const Vec3 dir = Vec3(std::cos(azimuth), std::sin(azimuth), h).normalized();
+      const Rgb8 rgb = cast_ray(at.p_world, dir);
+      for (int ch = 0; ch < 3; ++ch) img.at(c, r, ch) = rgb[ch];
+    }
+  });
+  return img;
+}
+
+ImageU8 render_with(const ColouredGrid& grid, const OpaqueBricks& bricks, const Standpoint& at,
+                    const PanoramaOptions& o) {
+  return render(at, o, [&](const Vec3& from, const Vec3& dir) {
+    const std::int64_t hit = bricks.first_opaque(from, dir, 0.0, o.max_range_m);
+    return hit < 0 ? o.background : grid.colour(std::size_t(hit)).value_or(o.uncoloured);
+  });
 }
 
 }  // namespace
@@ -40,18 +68,12 @@ void PanoramaOptions::validate() const {
 
 ImageU8 render_panorama(const ColouredGrid& grid, const Standpoint& at, const PanoramaOptions& o) {
   o.validate();
-  ImageU8 img(o.width, o.height, 3);
-  const double top = std::tan(o.vfov_rad / 2);
-  tbb::parallel_for(0, o.height, [&](int r) {
-    const double h = top * (1.0 - 2.0 * (r + 0.5) / o.height);
-    for (int c = 0; c < o.width; ++c) {
-      const double azimuth = at.yaw_rad + o.hfov_rad / 2 - (c + 0.5) * o.hfov_rad / o.width;
-      const Vec3 dir = Vec3(std::cos(azimuth), std::sin(azimuth), h).normalized();
-      const Rgb8 rgb = cast(grid, at.p_world, dir, o);
-      for (int ch = 0; ch < 3; ++ch) img.at(c, r, ch) = rgb[ch];
-    }
-  });
-  return img;
+  return render_with(grid, OpaqueBricks(grid.log_odds(), grid.opaque_above()), at, o);
+}
+
+ImageU8 render_panorama_reference(const ColouredGrid& grid, const Standpoint& at,
+                                  const PanoramaOptions& o) {
+  return render(at, o, [&](const Vec3& from, const Vec3& dir) { return cast(grid, from, dir, o); });
 }
 
 RunthroughResult write_runthrough(const ColouredGrid& grid,
@@ -63,8 +85,9 @@ RunthroughResult write_runthrough(const ColouredGrid& grid,
   io::StagingDir staging(dir);
   std::vector<ImageU8> frames;
   RunthroughResult result;
+  const OpaqueBricks bricks(grid.log_odds(), grid.opaque_above());  // once for all frames
   for (std::size_t i = 0; i < standpoints.size(); ++i) {
-    frames.push_back(render_panorama(grid, standpoints[i], options));
+    frames.push_back(render_with(grid, bricks, standpoints[i], options));
     char name[32];
     std::snprintf(name, sizeof name, "frame_%03zu.png", i);
     io::write_png(staging.path() + "/" + name, frames.back());

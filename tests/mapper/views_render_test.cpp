@@ -96,6 +96,26 @@ TEST(Panorama, FacingAwaySeesNothingAndUnpaintedCellsAreFlagged) {
   for (int x = 0; x < o.width; x += 10) EXPECT_EQ(pixel(away, x, 30), o.background);
 }
 
+TEST(Panorama, BrickCastMatchesTheCellWalkReference) {
+  Scene s = red_wall();
+  for (int n = 0; n < 300; ++n) {  // scattered cells, some painted, some not
+    const int i = (n * 7) % 29, j = (n * 13) % 40, k = (n * 5) % 20;
+    s.set(i, j, k, n % 3 ? std::optional<Rgb8>(n % 2 ? kBlue : kGreen) : std::nullopt);
+  }
+  const io::SparseColours c = s.colours();
+  const ColouredGrid g(s.grid, c);
+  PanoramaOptions o;
+  o.width = 240;
+  o.height = 100;
+  const Standpoint at{Vec3(0.3, 0.9, 0.45), 0.2};
+  const ImageU8 fast = render_panorama(g, at, o);
+  const ImageU8 ref = render_panorama_reference(g, at, o);
+  int differ = 0;
+  for (int y = 0; y < o.height; ++y)
+    for (int x = 0; x < o.width; ++x) differ += pixel(fast, x, y) != pixel(ref, x, y);
+  EXPECT_LE(differ, 2);  // a ray through a brick corner may tie the other way
+}
+
 TEST(PlanView, ShowsTheTopOfTheLargestClusterOfEachColumn) {
   Scene s;
   for (int k = 0; k < 2; ++k) s.set(5, 5, k, kBlue);  // floor only

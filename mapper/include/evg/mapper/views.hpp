@@ -24,6 +24,8 @@ class ColouredGrid {
                float opaque_above = 0.5f);
   [[nodiscard]] const GridSpec& spec() const { return grid_.spec(); }
   [[nodiscard]] bool opaque(const CellIndex& c) const { return grid_.at(c) > opaque_above_; }
+  [[nodiscard]] const DenseGrid<float>& log_odds() const { return grid_; }
+  [[nodiscard]] float opaque_above() const { return opaque_above_; }
   /// The cell's colour, if any image painted it.
   [[nodiscard]] std::optional<Rgb8> colour(std::size_t linear) const;
 
