@@ -1,0 +1,86 @@
+// evgrid calibrate, and --calibration on the commands that read images, from the outside: a
+// quick data set is self-calibrated, the refined rig travels into the ranges file and the map,
+// and a calibration that does not fit the data set is refused, naming the file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "evg/io/calibration_io.hpp"
+#include "evg/io/dataset.hpp"
+#include "evg/test/temp_dir.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+CliRun evgrid(const std::string& args, const evg::test::TempDir& tmp) {
+  const std::string log = tmp.file("log.txt");
+  const std::string cmd = std::string(EVG_EVGRID) + " " + args + " > '" + log + "' 2>&1";
+  const int raw = std::system(cmd.c_str());
+  CliRun r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream in(log);
+  std::ostringstream s;
+  s << in.rdbuf();
+  r.output = s.str();
+  return r;
+}
+
+class CalibrateCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new evg::test::TempDir;
+    const CliRun r = evgrid("simulate " + std::string(EVG_SOURCE_DIR) +
+                                "/scenes/hallway.scene --out " + dataset() + " --quick --no-pictures",
+                            *tmp_);
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  static void TearDownTestSuite() { delete tmp_; }
+  static std::string dataset() { return tmp_->file("ds"); }
+  static evg::test::TempDir* tmp_;
+};
+evg::test::TempDir* CalibrateCli::tmp_ = nullptr;
+
+TEST_F(CalibrateCli, RefinesTheRigAndStereoAndMapUseIt) {
+  const std::string cal = tmp_->file("calibration.json");
+  CliRun r = evgrid("calibrate " + dataset() + " --out " + cal, *tmp_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("reprojection RMS"), std::string::npos) << r.output;
+  const evg::io::CalibrationFile c = evg::io::read_calibration(cal);
+  ASSERT_GE(c.rms_per_round_px.size(), 2u);
+  EXPECT_LT(c.rms_per_round_px.back(), 0.6 * c.rms_per_round_px.front());
+  const evg::io::Dataset reported = evg::io::read_dataset(dataset());
+  EXPECT_NE(c.rig.cameras[1].model.k1, reported.rig.cameras[1].model.k1);
+
+  const std::string map = tmp_->file("map.evg");
+  r = evgrid("map " + dataset() + " --calibration " + cal + " --out " + map, *tmp_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(map));
+  r = evgrid("stereo " + dataset() + " --views 0 --calibration " + cal + " --out " +
+                 tmp_->file("r.evr"),
+             *tmp_);
+  ASSERT_EQ(r.status, 0) << r.output;
+}
+
+TEST_F(CalibrateCli, AMismatchedCalibrationIsRefusedNamingTheFile) {
+  const std::string cal = tmp_->file("two_cameras.json");
+  evg::io::CalibrationFile c;
+  c.rig = evg::io::read_dataset(dataset()).rig;
+  c.rig.cameras.pop_back();
+  evg::io::write_calibration(cal, c);
+  const std::string map = tmp_->file("refused.evg");
+  const CliRun r = evgrid("map " + dataset() + " --calibration " + cal + " --out " + map, *tmp_);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("two_cameras.json"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(map));
+}
+
+}  // namespace
