@@ -25,8 +25,10 @@ DenseGrid<float> corridor_grid() {
     for (int j = 0; j < s.dims.y(); ++j)
       for (int i = 0; i < s.dims.x(); ++i) {
         const bool wall = j < 3 || j >= s.dims.y() - 3 || i >= s.dims.x() - 3 || k < 2;
-        const bool stray = (std::size_t(i) * 73856093u ^ std::size_t(j) * 19349663u ^
-                            std::size_t(k) * 83492791u) % 4096 == 0;
+        const bool stray =
+            (std::size_t(i) * 73856093u ^ std::size_t(j) * 19349663u ^ std::size_t(k) * 83492791u) %
+                4096 ==
+            0;
         if (wall || stray) g.at(CellIndex(i, j, k)) = 2.0f;
       }
   return g;
