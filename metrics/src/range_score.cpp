@@ -80,6 +80,9 @@ RangeVerdict judge(const mapper::RangedFeature& f, const Rig& rig, const ViewTru
       Vec3((f.pixel.x() - m.cx) / m.fx, (f.pixel.y() - m.cy) / m.fy, 1.0).normalized();
   v.z_m = f.best_range() * d_camera.z();
   v.tolerance_m = tolerance_m_per_z2 * v.z_true_m * v.z_true_m;
+  if (!f.ranges.empty())
+    v.outside_search = v.z_true_m < f.ranges.front() * d_camera.z() - v.tolerance_m ||
+                       v.z_true_m > f.ranges.back() * d_camera.z() + v.tolerance_m;
   return v;
 }
 
@@ -139,6 +142,10 @@ RangeScore score_ranges(const mapper::RangesFile& ranges, const std::string& dat
       const RangeVerdict v = judge(f, ds.rig, vt, params.tolerance_px / fb);
       if (!v.has_truth) {
         ++score.no_truth;
+        continue;
+      }
+      if (v.outside_search) {
+        ++score.outside_search;
         continue;
       }
       const double px_per_m = fb / (v.z_true_m * v.z_true_m);

@@ -37,6 +37,8 @@ std::string range_score_to_json(const RangeScore& s) {
   j["tolerance_px"] = s.params.tolerance_px;
   j["views"] = s.views;
   j["no_truth"] = s.no_truth;
+  j["outside_search"] = s.outside_search;
+  j["correct_fraction_with_outside"] = s.correct_fraction_with_outside();
   for (const auto& [name, c] : s.by_material) j["by_material"][name] = counts_json(c, s.params);
   for (const auto& [name, c] : s.by_camera) j["by_camera"][name] = counts_json(c, s.params);
   j["by_view"] = nlohmann::json::object();
@@ -74,6 +76,11 @@ std::string format_range_score(const RangeScore& s) {
   row("overall", s.overall);
   for (const auto& [name, c] : s.by_material) row("  " + name, c);
   for (const auto& [name, c] : s.by_camera) row("  " + name, c);
+  std::snprintf(line, sizeof line,
+                "left out: %zu features that saw nothing, %zu whose surface lies outside the\n"
+                "searched ranges (overall with those counted wrong: %.1f%%)\n",
+                s.no_truth, s.outside_search, 100.0 * s.correct_fraction_with_outside());
+  out += line;
   return out;
 }
 

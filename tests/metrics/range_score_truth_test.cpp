@@ -60,7 +60,7 @@ mapper::RangedFeature feature(const Rig& rig, int x, int y, double dz) {
   f.pixel = Vec2(x, y);
   const Vec3 d = Vec3((x - m.cx) / m.fx, (y - m.cy) / m.fy, 1).normalized();
   f.ranges = {0.5f, float((kZ + dz) / d.z()), 9.0f};
-  f.costs = {50, 1, 60};
+  f.costs = {60, 1, 60};  // symmetric: the refined best range is the hypothesis itself
   f.best = 1;
   return f;
 }
@@ -92,6 +92,16 @@ TEST(RangeScore, CorrectWithinOnePixelOfDisparityByMaterial) {
   RangeScoreParams loose;
   loose.tolerance_px = 2.0;
   EXPECT_EQ(score_ranges(file, dir.path(), loose).overall.correct, 4u);
+  EXPECT_EQ(s.outside_search, 0u);
+  // A surface nearer than the first hypothesis: no range on the curve could be right.
+  mapper::RangesFile near = file;
+  mapper::RangedFeature& f = near.views[0].features[0];
+  for (float& r : f.ranges) r += 10.0f;
+  const RangeScore sn = score_ranges(near, dir.path(), RangeScoreParams{});
+  EXPECT_EQ(sn.outside_search, 1u);
+  EXPECT_EQ(sn.overall.features, 5u);
+  EXPECT_EQ(sn.overall.correct, 2u);
+  EXPECT_DOUBLE_EQ(sn.correct_fraction_with_outside(), 2.0 / 6.0);
   const std::string json = range_score_to_json(s);
   EXPECT_NE(json.find("\"correct_fraction\""), std::string::npos);
   EXPECT_NE(json.find("\"by_material\""), std::string::npos);

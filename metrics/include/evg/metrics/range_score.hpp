@@ -35,15 +35,25 @@ struct RangeScore {
   RangeScoreParams params;
   std::size_t views = 0;
   std::size_t no_truth = 0;  ///< features whose pixel saw nothing (left out)
+  /// Features whose true surface lies outside the hypotheses the matcher searched (nearer than
+  /// its first or beyond its last, by more than the tolerance): no range on that curve could be
+  /// correct (left out of the fractions; counted here, and in correct_fraction_with_outside()).
+  std::size_t outside_search = 0;
   RangeCounts overall;
   std::map<std::string, RangeCounts> by_material;       ///< by the truth's material name
   std::map<std::string, RangeCounts> by_camera;         ///< "cam0", ...
   std::vector<std::pair<std::string, double>> by_view;  ///< view id, correct fraction
+  /// The overall fraction with the outside-search features counted as wrong.
+  [[nodiscard]] double correct_fraction_with_outside() const {
+    const double n = double(overall.features + outside_search);
+    return n > 0 ? double(overall.correct) / n : 0.0;
+  }
 };
 
 /// One feature's verdict, for tests and pictures.
 struct RangeVerdict {
   bool has_truth = false;
+  bool outside_search = false;  ///< the true depth is outside the searched hypotheses
   double z_m = 0, z_true_m = 0, tolerance_m = 0;
   int material = 255;
   [[nodiscard]] bool correct() const {
