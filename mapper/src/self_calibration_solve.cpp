@@ -113,6 +113,19 @@ void add_prior(const Eigen::VectorXd& u, const Problem& pb, Eigen::MatrixXd& H,
   }
 }
 
+/// d(raw pixel)/d(p_rig) by central differences; false if a probe falls behind the camera.
+bool point_jacobian(const RigCamera& camera, const Vec3& p, Mat23& J) {
+  const double h = 1e-6 * std::max(1.0, p.norm());
+  for (int a = 0; a < 3; ++a) {
+    Vec3 d = Vec3::Zero();
+    d[a] = h;
+    const auto plus = project(camera, p + d), minus = project(camera, p - d);
+    if (!plus || !minus) return false;
+    J.col(a) = (*plus - *minus) / (2 * h);
+  }
+  return true;
+}
+
 /// Residual of observation i and its Jacobians in the point and in the camera's correction.
 bool linearise(const Rig& base, const Eigen::VectorXd& u, const RigCorrespondence& o, int i,
                const Vec3& p, Vec2& r, Mat23& Jp, Mat2C& Jc) {
@@ -122,14 +135,7 @@ bool linearise(const Rig& base, const Eigen::VectorXd& u, const RigCorrespondenc
   const auto px = project(camera, p);
   if (!px) return false;
   r = *px - o.raw_pixels[i];
-  const double hp = 1e-6 * std::max(1.0, p.norm());
-  for (int a = 0; a < 3; ++a) {
-    Vec3 dp = Vec3::Zero();
-    dp[a] = hp;
-    const auto plus = project(camera, p + dp), minus = project(camera, p - dp);
-    if (!plus || !minus) return false;
-    Jp.col(a) = (*plus - *minus) / (2 * hp);
-  }
+  if (!point_jacobian(camera, p, Jp)) return false;
   constexpr double hc = 1e-3;
   for (int a = 0; a < kPerCamera; ++a) {
     VecC d = VecC::Zero();
@@ -167,14 +173,7 @@ Vec3 triangulate(const Rig& r, const RigCorrespondence& o, Vec3 p, const SelfCal
       if (!px) return p;
       const Vec2 res = *px - o.raw_pixels[i];
       Mat23 J;
-      const double h = 1e-6 * std::max(1.0, p.norm());
-      for (int a = 0; a < 3; ++a) {
-        Vec3 d = Vec3::Zero();
-        d[a] = h;
-        const auto plus = project(camera, p + d), minus = project(camera, p - d);
-        if (!plus || !minus) return p;
-        J.col(a) = (*plus - *minus) / (2 * h);
-      }
+      if (!point_jacobian(camera, p, J)) return p;
       const double w = huber_weight(res.norm(), k);
       H += w * J.transpose() * J;
       g += w * J.transpose() * res;

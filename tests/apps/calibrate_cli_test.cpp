@@ -2,7 +2,6 @@
 // quick data set is self-calibrated, the refined rig travels into the ranges file and the map,
 // and a calibration that does not fit the data set is refused, naming the file.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -11,36 +10,26 @@
 
 #include "evg/io/calibration_io.hpp"
 #include "evg/io/dataset.hpp"
+#include "evg/test/cli_run.hpp"
 #include "evg/test/temp_dir.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status = -1;
-  std::string output;  ///< stdout and stderr together
-};
+using evg::test::CliRun;
 
 CliRun evgrid(const std::string& args, const evg::test::TempDir& tmp) {
-  const std::string log = tmp.file("log.txt");
-  const std::string cmd = std::string(EVG_EVGRID) + " " + args + " > '" + log + "' 2>&1";
-  const int raw = std::system(cmd.c_str());
-  CliRun r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream in(log);
-  std::ostringstream s;
-  s << in.rdbuf();
-  r.output = s.str();
-  return r;
+  return evg::test::run_cli(EVG_EVGRID, args, tmp);
 }
 
 class CalibrateCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     tmp_ = new evg::test::TempDir;
-    const CliRun r = evgrid("simulate " + std::string(EVG_SOURCE_DIR) +
-                                "/scenes/hallway.scene --out " + dataset() + " --quick --no-pictures",
-                            *tmp_);
+    const CliRun r =
+        evgrid("simulate " + std::string(EVG_SOURCE_DIR) + "/scenes/hallway.scene --out " +
+                   dataset() + " --quick --no-pictures",
+               *tmp_);
     ASSERT_EQ(r.status, 0) << r.output;
   }
   static void TearDownTestSuite() { delete tmp_; }
@@ -64,9 +53,9 @@ TEST_F(CalibrateCli, RefinesTheRigAndStereoAndMapUseIt) {
   r = evgrid("map " + dataset() + " --calibration " + cal + " --out " + map, *tmp_);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(map));
-  r = evgrid("stereo " + dataset() + " --views 0 --calibration " + cal + " --out " +
-                 tmp_->file("r.evr"),
-             *tmp_);
+  r = evgrid(
+      "stereo " + dataset() + " --views 0 --calibration " + cal + " --out " + tmp_->file("r.evr"),
+      *tmp_);
   ASSERT_EQ(r.status, 0) << r.output;
 }
 

@@ -1,6 +1,5 @@
 // evgrid simulate from the outside: help, a quick run, and bad input that must write nothing.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -8,27 +7,16 @@
 #include <sstream>
 
 #include "evg/io/dataset.hpp"
+#include "evg/test/cli_run.hpp"
 #include "evg/test/temp_dir.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status = -1;
-  std::string output;  ///< stdout and stderr together
-};
+using evg::test::CliRun;
 
 CliRun evgrid(const std::string& args, const evg::test::TempDir& tmp) {
-  const std::string log = tmp.file("log.txt");
-  const std::string cmd = std::string(EVG_EVGRID) + " " + args + " > '" + log + "' 2>&1";
-  const int raw = std::system(cmd.c_str());
-  CliRun r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream in(log);
-  std::ostringstream s;
-  s << in.rdbuf();
-  r.output = s.str();
-  return r;
+  return evg::test::run_cli(EVG_EVGRID, args, tmp);
 }
 
 const std::string kHallway = std::string(EVG_SOURCE_DIR) + "/scenes/hallway.scene";
