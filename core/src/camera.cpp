@@ -8,7 +8,8 @@ namespace evg {
 
 void CameraModel::validate(const std::string& where) const {
   auto bad = [&](const char* key, const std::string& why) { throw InputError(where, 0, key, why); };
-  if (width <= 0 || width > 16384) bad("width", "must be in 1..16384, got " + std::to_string(width));
+  if (width <= 0 || width > 16384)
+    bad("width", "must be in 1..16384, got " + std::to_string(width));
   if (height <= 0 || height > 16384)
     bad("height", "must be in 1..16384, got " + std::to_string(height));
   if (!(fx > 0) || !std::isfinite(fx)) bad("fx", "must be positive and finite");
@@ -36,6 +37,11 @@ CameraModel CameraModel::undistorted() const {
 Vec2 CameraModel::distort(const Vec2& xy) const {
   const double r2 = xy.squaredNorm();
   return xy * (1.0 + r2 * (k1 + r2 * k2));
+}
+
+Vec2 CameraModel::raw_pixel_of_ideal(const Vec2& ideal) const {
+  const Vec2 d = distort(Vec2((ideal.x() - cx) / fx, (ideal.y() - cy) / fy));
+  return Vec2(fx * d.x() + cx, fy * d.y() + cy);
 }
 
 Vec2 CameraModel::undistort(const Vec2& xy_d) const {

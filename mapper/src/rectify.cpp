@@ -56,11 +56,10 @@ Rectifier::Rectifier(const Rig& rig) : ideal_(rig) {
     map.resize(std::size_t(raw.width) * raw.height * 2);
     tbb::parallel_for(0, raw.height, [&](int v) {
       for (int u = 0; u < raw.width; ++u) {
-        const Vec2 xy((u - raw.cx) / raw.fx, (v - raw.cy) / raw.fy);
-        const Vec2 d = raw.distort(xy);
+        const Vec2 p = raw.raw_pixel_of_ideal(Vec2(u, v));
         const std::size_t k = 2 * (std::size_t(v) * raw.width + u);
-        map[k] = float(raw.fx * d.x() + raw.cx);
-        map[k + 1] = float(raw.fy * d.y() + raw.cy);
+        map[k] = float(p.x());
+        map[k + 1] = float(p.y());
       }
     });
   }

@@ -39,9 +39,7 @@ std::vector<RigCorrespondence> gather(const io::Dataset& dataset, const Rig& rig
     const io::ViewRecord& v = dataset.views[views[k]];
     const auto raw = read_textured_images(dataset, views[k], ranger.cameras());
     const MatchView view = ranger.prepare(raw, v.T_world_rig);
-    const auto points = pick_interest_points(view.images, ranger.sectors(), params.stereo,
-                                             ranger.setup().window.radius + 1);
-    const auto features = match_features(view, ranger.setup(), points);
+    const auto features = ranger.match(view);
     auto found = find_correspondences(rig, view, ranger.setup(), features, v.T_world_rig,
                                       dataset.floor_z, round_params);
     obs.insert(obs.end(), std::make_move_iterator(found.begin()),

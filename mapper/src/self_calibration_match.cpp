@@ -52,13 +52,6 @@ double parabola_vertex(double cm, double c0, double cp) {
   return std::clamp(0.5 * (cm - cp) / curvature, -0.5, 0.5);
 }
 
-/// Raw pixel that rectified (ideal) pixel `px` of rig camera `cam` sampled.
-Vec2 raw_pixel(const RigCamera& cam, const Vec2& px) {
-  const CameraModel& m = cam.model;
-  const Vec2 d = m.distort(Vec2((px.x() - m.cx) / m.fx, (px.y() - m.cy) / m.fy));
-  return Vec2(m.fx * d.x() + m.cx, m.fy * d.y() + m.cy);
-}
-
 /// Sub-pixel position of the feature's match in slot `sb` near `nominal`; false if none.
 bool search_match(const MatchView& view, const MatchSetup& setup, int sa, int ax, int ay, int sb,
                   const Vec2& nominal, int radius, Vec2& found) {
@@ -123,7 +116,7 @@ std::vector<RigCorrespondence> find_correspondences(const Rig& rig, const MatchV
     const Vec3 p_world = f.origin_world + double(f.best_range()) * f.direction_world;
     RigCorrespondence c;
     c.cameras.push_back(f.camera);
-    c.raw_pixels.push_back(raw_pixel(rig.cameras[f.camera], f.pixel));
+    c.raw_pixels.push_back(rig.cameras[f.camera].model.raw_pixel_of_ideal(f.pixel));
     c.p_rig = T_rig_world * p_world;
     if (std::abs(p_world.z() - floor_z) < params.floor_band_m) {
       // Height above the floor of a rig-frame point p: up . (R p + t) - floor_z.
@@ -140,7 +133,7 @@ std::vector<RigCorrespondence> find_correspondences(const Rig& rig, const MatchV
                                           params.search_radius_px, found);
       if (!all_found) break;
       c.cameras.push_back(view.cameras[sb]);
-      c.raw_pixels.push_back(raw_pixel(rig.cameras[view.cameras[sb]], found));
+      c.raw_pixels.push_back(rig.cameras[view.cameras[sb]].model.raw_pixel_of_ideal(found));
     }
     if (all_found) out.push_back(std::move(c));
   }

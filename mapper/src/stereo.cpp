@@ -78,13 +78,16 @@ MatchView StereoRanger::prepare(const std::vector<ImageU8>& raw, const Pose& T_w
 
 ViewRanges StereoRanger::range_images(const std::vector<ImageU8>& raw, const Pose& T_world_rig,
                                       const std::string& view_id) const {
-  const MatchView view = prepare(raw, T_world_rig);
-  const auto points =
-      pick_interest_points(view.images, sectors_, setup_.params, setup_.window.radius + 1);
   ViewRanges out;
   out.view_id = view_id;
-  out.features = match_features(view, setup_, points);
+  out.features = match(prepare(raw, T_world_rig));
   return out;
+}
+
+std::vector<RangedFeature> StereoRanger::match(const MatchView& view) const {
+  const auto points =
+      pick_interest_points(view.images, sectors_, setup_.params, setup_.window.radius + 1);
+  return match_features(view, setup_, points);
 }
 
 ViewRanges StereoRanger::range_view(const io::Dataset& dataset, std::size_t view_index) const {

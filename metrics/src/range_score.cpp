@@ -68,8 +68,8 @@ RangeVerdict judge(const mapper::RangedFeature& f, const Rig& rig, const ViewTru
   RangeVerdict v;
   const CameraModel& m = rig.cameras.at(f.camera).model;
   // The rectified pixel sampled this raw pixel (the reported distortion), which the truth indexes.
-  const Vec2 xy = m.distort(Vec2((f.pixel.x() - m.cx) / m.fx, (f.pixel.y() - m.cy) / m.fy));
-  const int u = int(std::lround(m.fx * xy.x() + m.cx)), w = int(std::lround(m.fy * xy.y() + m.cy));
+  const Vec2 raw = m.raw_pixel_of_ideal(f.pixel);
+  const int u = int(std::lround(raw.x())), w = int(std::lround(raw.y()));
   const ImageF& depth = truth.depth.at(f.camera);
   if (u < 0 || w < 0 || u >= depth.width || w >= depth.height) return v;
   v.z_true_m = depth.at(u, w);

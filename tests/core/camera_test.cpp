@@ -1,6 +1,7 @@
+#include "evg/core/camera.hpp"
+
 #include <gtest/gtest.h>
 
-#include "evg/core/camera.hpp"
 #include "evg/core/error.hpp"
 #include "evg/core/rig.hpp"
 
@@ -30,9 +31,7 @@ TEST(Camera, PrincipalPointProjectsOnAxis) {
   EXPECT_NEAR(c.project(Vec3(-std::tan(0.5235987756), 0, 1))->x(), -0.5, 1e-9);
 }
 
-TEST(Camera, BehindCameraDoesNotProject) {
-  EXPECT_FALSE(CameraModel().project(Vec3(0, 0, -1)));
-}
+TEST(Camera, BehindCameraDoesNotProject) { EXPECT_FALSE(CameraModel().project(Vec3(0, 0, -1))); }
 
 TEST(Camera, ValidateNamesTheBadKey) {
   CameraModel c;
@@ -53,8 +52,10 @@ TEST(Rig, EquilateralCamerasAreOneBaselineApartAndLookForward) {
   ASSERT_EQ(rig.size(), 3u);
   for (int i = 0; i < 3; ++i) {
     const int j = (i + 1) % 3;
-    EXPECT_NEAR((rig.cameras[i].T_rig_camera.translation() - rig.cameras[j].T_rig_camera.translation()).norm(),
-                0.1, 1e-12);
+    EXPECT_NEAR(
+        (rig.cameras[i].T_rig_camera.translation() - rig.cameras[j].T_rig_camera.translation())
+            .norm(),
+        0.1, 1e-12);
     // Optical axis (z) along body +x.
     EXPECT_TRUE(rig.cameras[i].T_rig_camera.linear().col(2).isApprox(Vec3::UnitX()));
   }
@@ -65,4 +66,23 @@ TEST(Rig, EquilateralCamerasAreOneBaselineApartAndLookForward) {
   EXPECT_GT(rig.cameras[2].T_rig_camera.translation().z(), 0.0);
 }
 
+}  // namespace evg
+
+namespace evg {
+namespace {
+
+TEST(CameraModel, RawPixelOfIdealSeesTheIdealPixelsRay) {
+  CameraModel m;
+  m.k1 = -0.08;
+  m.k2 = 0.01;
+  const CameraModel ideal = m.undistorted();
+  for (const Vec2 px : {Vec2(0, 0), Vec2(319.5, 239.5), Vec2(600, 20), Vec2(33.25, 470.75)}) {
+    const Vec2 raw = m.raw_pixel_of_ideal(px);
+    EXPECT_LT((m.ray(raw) - ideal.ray(px)).norm(), 1e-9) << px.transpose();
+  }
+  EXPECT_LT((m.raw_pixel_of_ideal(Vec2(m.cx, m.cy)) - Vec2(m.cx, m.cy)).norm(), 1e-12);
+  EXPECT_GT((m.raw_pixel_of_ideal(Vec2(0, 0)) - Vec2(0, 0)).norm(), 1.0);  // k1 < 0 pulls in
+}
+
+}  // namespace
 }  // namespace evg

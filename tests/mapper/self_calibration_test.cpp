@@ -132,10 +132,8 @@ double correct_fraction(const std::vector<RangedFeature>& features, const Rig& r
     const RigCamera& real = truth.cameras[f.camera];
     const Vec3 p_cam = real.T_rig_camera.inverse() * p_rig;
     // The truth at the raw pixel the feature came from.
-    const Vec2 xy = cam.model.distort(Vec2((f.pixel.x() - cam.model.cx) / cam.model.fx,
-                                           (f.pixel.y() - cam.model.cy) / cam.model.fy));
-    const int u = int(std::lround(cam.model.fx * xy.x() + cam.model.cx));
-    const int v = int(std::lround(cam.model.fy * xy.y() + cam.model.cy));
+    const Vec2 raw = cam.model.raw_pixel_of_ideal(f.pixel);
+    const int u = int(std::lround(raw.x())), v = int(std::lround(raw.y()));
     const double z_true = shot.depth[f.camera].at(u, v);
     correct +=
         f.best >= 0 && std::abs(p_cam.z() - z_true) <= z_true * z_true / (cam.model.fx * 0.12);
@@ -168,9 +166,7 @@ TEST(SelfCalibration, CorridorMatchesBringTheRigBack) {
     double correct = 0;
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const MatchView view = ranger.prepare(shots[k].images, poses[k]);
-      const auto points = pick_interest_points(view.images, ranger.sectors(), params.stereo,
-                                               ranger.setup().window.radius + 1);
-      const auto features = match_features(view, ranger.setup(), points);
+      const auto features = ranger.match(view);
       correct += correct_fraction(features, rig, truth, shots[k], poses[k]) / poses.size();
       auto found =
           find_correspondences(rig, view, ranger.setup(), features, poses[k], floor_z, params);

@@ -27,6 +27,9 @@ struct CameraModel {
   /// Same camera without distortion (what rectification maps to).
   CameraModel undistorted() const;
 
+  /// The pixel of this (distorted) camera that sees what pixel `ideal` of undistorted() sees:
+  /// what rectification samples.
+  Vec2 raw_pixel_of_ideal(const Vec2& ideal) const;
   /// Normalised undistorted -> distorted coordinates.
   Vec2 distort(const Vec2& xy) const;
   /// Inverse of distort() by fixed-point iteration (converges for |k r^2| well below 1).

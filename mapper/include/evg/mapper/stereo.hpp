@@ -30,6 +30,8 @@ class StereoRanger {
 
   /// The view ready to match (rectified images and means), for benchmarks and pictures.
   [[nodiscard]] MatchView prepare(const std::vector<ImageU8>& raw, const Pose& T_world_rig) const;
+  /// Interest points of a prepared view and their match curves (range_images without I/O).
+  [[nodiscard]] std::vector<RangedFeature> match(const MatchView& view) const;
   [[nodiscard]] const SectorMaps& sectors() const { return sectors_; }
   [[nodiscard]] const Rectifier& rectifier() const { return rectifier_; }
   [[nodiscard]] const MatchSetup& setup() const { return setup_; }
