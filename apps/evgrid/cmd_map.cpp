@@ -22,6 +22,7 @@ namespace {
 struct MapArgs {
   std::string dataset_dir, out, model_path, views, save_model, peer_out, ranges, calibration;
   std::string prior_probe = "off";
+  std::string consistency = "on";
 };
 
 bool on_off(const std::string& value, const std::string& key) {
@@ -40,6 +41,11 @@ void print_summary(const DenseGrid<float>& grid, const mapper::MapStats& stats) 
   }
   std::printf("views %zu, rays added %zu, skipped %zu, cell updates %zu\n", stats.views,
               stats.rays_added, stats.rays_skipped, stats.cell_updates);
+  if (stats.rays_dropped + stats.rays_truncated > 0)
+    std::printf("consistency pass: %zu rays dropped, %zu unconfirmed, %zu truncated\n",
+                stats.rays_dropped, stats.rays_unconfirmed, stats.rays_truncated);
+  if (stats.cells_contested > 0)
+    std::printf("contested cells kept from free: %zu\n", stats.cells_contested);
   std::printf("stereo %.2f s, evidence %.2f s (%.0f rays/s)\n", stats.ranging_seconds,
               stats.evidence_seconds,
               stats.evidence_seconds > 0
@@ -87,6 +93,7 @@ void run_map(const MapArgs& a) {
       a.model_path.empty() ? mapper::SensorModel() : mapper::load_sensor_model(a.model_path);
   mapper::MapOptions options;
   options.prior_probe = on_off(a.prior_probe, "--prior-probe");
+  options.consistency_pass = on_off(a.consistency, "--consistency");
   const std::vector<std::size_t> views =
       a.views.empty() ? mapper::ground_views(dataset) : mapper::parse_view_list(dataset, a.views);
   if (views.empty())
@@ -139,6 +146,11 @@ const RegisterCommand kMap{
                       "(default: all ground views)");
        sub.add_option("--prior-probe", a->prior_probe, "on|off: the prior from the grid's evidence")
            ->default_val("off");
+       sub.add_option("--consistency", a->consistency,
+                      "on|off: add every ray a second time, checked against the first pass's "
+                      "grid (drops rays whose peak lies in seen free space, stops empty "
+                      "evidence at agreed surfaces)")
+           ->default_val("on");
        sub.add_option("--ranges", a->ranges,
                       "map the ranges an `evgrid stereo` run wrote (.evr) instead of running "
                       "stereo; it must hold every view mapped");

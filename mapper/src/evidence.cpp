@@ -76,7 +76,8 @@ double cone_value(const EvidenceRay& ray, const SensorModel& m, double cell, dou
   const double w_occ =
       half_width(m.min_half_width_cells, cell, ray.tan_half_angle, t, m.occupied_lateral_scale);
   const double w_emp = half_width(m.empty_min_half_width_cells, cell, ray.tan_half_angle, t, 1.0);
-  return b.occupied * lateral_weight(rho, w_occ, edge) - b.empty * lateral_weight(rho, w_emp, edge);
+  const double empty = t > ray.empty_end ? 0.0 : b.empty;
+  return b.occupied * lateral_weight(rho, w_occ, edge) - empty * lateral_weight(rho, w_emp, edge);
 }
 
 // The backbone sampled every `step` metres from t_begin, for linear interpolation.
@@ -305,11 +306,34 @@ void rasterise_cone(const EvidenceRay& ray, const SensorModel& m, const GridSpec
   }
 }
 
-void apply_evidence(DenseGrid<float>& grid, const std::vector<CellEvidence>& evidence,
-                    float clamp) {
+void apply_evidence(DenseGrid<float>& grid, const std::vector<CellEvidence>& evidence, float clamp,
+                    DenseGrid<std::uint8_t>* support) {
   float* cells = grid.data();
   for (const CellEvidence& e : evidence)
     cells[e.cell] = std::clamp(cells[e.cell] + e.log_odds, -clamp, clamp);
+  if (!support) return;
+  std::uint8_t* steps = support->data();
+  for (const CellEvidence& e : evidence) {
+    if (!(e.log_odds > 0)) continue;
+    const long add = std::lround(double(e.log_odds) * kSupportSteps);
+    steps[e.cell] = std::uint8_t(std::min<long>(255, steps[e.cell] + add));
+  }
+}
+
+std::size_t keep_contested_cells(DenseGrid<float>& grid, const DenseGrid<std::uint8_t>& support,
+                                 double min_support) {
+  if (support.spec() != grid.spec())
+    throw ShapeError("support grid differs from the evidence grid");
+  const long need = std::max(1L, std::lround(min_support * kSupportSteps));
+  std::size_t raised = 0;
+  float* cells = grid.data();
+  const std::uint8_t* steps = support.data();
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (steps[i] >= need && cells[i] < 0) {
+      cells[i] = 0;
+      ++raised;
+    }
+  return raised;
 }
 
 }  // namespace evg::mapper

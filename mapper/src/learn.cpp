@@ -33,22 +33,14 @@ double unknown_fraction(const DenseGrid<float>& grid, const Thresholds& t) {
   return c.first ? double(c.second) / double(c.first) : 1.0;
 }
 
-/// build_map_from_ranges into a reused grid: a fresh 128 MiB grid costs more in page faults
-/// (about 0.4 s CPU) than clearing one.
+/// The map of the learning views, built as `evgrid map` builds it (both passes, contested
+/// cells).
 const DenseGrid<float>& map_into(std::optional<DenseGrid<float>>& grid, const LearnData& data,
                                  const SensorModel& model, const LearnOptions& options) {
   MapOptions map_options;
   map_options.prior_probe = options.prior_probe;
-  if (!grid || grid->spec() != data.spec) {
-    grid.reset();
-    grid = build_map_from_ranges(data.spec, data.rig, data.ranges, model, map_options);
-    return *grid;
-  }
-  model.validate();
-  map_options.validate();
-  std::fill(grid->values().begin(), grid->values().end(), 0.0f);
-  for (const ViewRanges& view : data.ranges)
-    (void)add_view_evidence(*grid, view, data.rig, model, map_options);
+  grid.reset();  // frees the previous map before the next is built
+  grid = build_map_from_ranges(data.spec, data.rig, data.ranges, model, map_options);
   return *grid;
 }
 

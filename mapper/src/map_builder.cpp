@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "evg/core/error.hpp"
+#include "evg/mapper/consistency.hpp"
 #include "evg/mapper/evidence.hpp"
 #include "evg/mapper/prior_probe.hpp"
 #include "evg/mapper/probability.hpp"
@@ -60,19 +62,22 @@ MapStats& MapStats::operator+=(const MapStats& o) {
   views += o.views;
   rays_added += o.rays_added;
   rays_skipped += o.rays_skipped;
+  rays_dropped += o.rays_dropped;
+  rays_truncated += o.rays_truncated;
+  rays_unconfirmed += o.rays_unconfirmed;
+  cells_contested += o.cells_contested;
   cell_updates += o.cell_updates;
   ranging_seconds += o.ranging_seconds;
   evidence_seconds += o.evidence_seconds;
   return *this;
 }
 
-MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const Rig& rig,
-                           const SensorModel& model, const MapOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<EvidenceRay> rays =
-      convert_rays(grid, view, ray_geometry(rig), model, options.prior_probe);
+namespace {
+
+MapStats add_rays(DenseGrid<float>& grid, DenseGrid<std::uint8_t>* support,
+                  const std::vector<EvidenceRay>& rays, const SensorModel& model,
+                  const MapOptions& options) {
   MapStats stats;
-  stats.views = 1;
   for (const EvidenceRay& r : rays) (r.empty() ? stats.rays_skipped : stats.rays_added)++;
   const float clamp = float(model.cell_clamp);
   for (std::size_t first = 0; first < rays.size(); first += options.batch_rays) {
@@ -84,10 +89,87 @@ MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const
       for (std::size_t i = a; i < b; ++i) rasterise_cone(rays[i], model, grid.spec(), buffers[t]);
     });
     for (const auto& buffer : buffers) {  // in ray order: deterministic sums and clamps
-      apply_evidence(grid, buffer, clamp);
+      apply_evidence(grid, buffer, clamp, support);
       stats.cell_updates += buffer.size();
     }
   }
+  return stats;
+}
+
+// The first pass's rays of one view, checked against its grid; counts what the check did.
+std::vector<EvidenceRay> consistent_rays(const DenseGrid<float>& first_pass,
+                                         std::vector<EvidenceRay> rays, const SensorModel& model,
+                                         MapStats& stats) {
+  std::vector<RayConsistency> verdict(rays.size(), RayConsistency::kKept);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), kRaysPerTask),
+                    [&](const auto& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i)
+                        if (!rays[i].empty())
+                          verdict[i] = check_consistency(first_pass, model, rays[i]);
+                    });
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (verdict[i] == RayConsistency::kDropped) ++stats.rays_dropped;
+    if (verdict[i] == RayConsistency::kTruncated) ++stats.rays_truncated;
+    if (verdict[i] == RayConsistency::kUnconfirmed) ++stats.rays_unconfirmed;
+  }
+  return rays;
+}
+
+// Adds every view's rays, `rays_of(v)` converting view v against the grid so far; with the
+// consistency pass, keeps them and adds them again, checked, into a fresh grid. The final
+// pass counts occupied support for the contested-cell rule.
+template <class RaysOf>
+DenseGrid<float> build_grid(const GridSpec& spec, std::size_t views, const SensorModel& model,
+                            const MapOptions& options, const ProgressFn& progress, MapStats& total,
+                            RaysOf&& rays_of) {
+  const bool two_pass = options.consistency_pass;
+  std::optional<DenseGrid<std::uint8_t>> support;
+  if (model.contested_support_log_odds > 0) support.emplace(spec, std::uint8_t(0));
+  DenseGrid<std::uint8_t>* first_support = two_pass || !support ? nullptr : &*support;
+  DenseGrid<float> grid(spec, 0.0f);
+  std::vector<std::vector<EvidenceRay>> kept(two_pass ? views : 0);
+  for (std::size_t v = 0; v < views; ++v) {
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<EvidenceRay> rays = rays_of(grid, v);
+    MapStats view_stats = add_rays(grid, first_support, rays, model, options);
+    view_stats.views = 1;
+    view_stats.evidence_seconds = seconds_since(start);
+    total += view_stats;
+    if (two_pass) kept[v] = std::move(rays);
+    if (progress) progress(two_pass ? "first pass" : "map views", v + 1, views);
+  }
+  if (two_pass) {
+    DenseGrid<float> second(spec, 0.0f);
+    MapStats checked;
+    for (std::size_t v = 0; v < views; ++v) {
+      const auto start = std::chrono::steady_clock::now();
+      const std::vector<EvidenceRay> rays =
+          consistent_rays(grid, std::move(kept[v]), model, checked);
+      const MapStats view_stats =
+          add_rays(second, support ? &*support : nullptr, rays, model, options);
+      total.evidence_seconds += seconds_since(start);
+      total.cell_updates += view_stats.cell_updates;
+      if (progress) progress("consistency pass", v + 1, views);
+    }
+    total.rays_dropped = checked.rays_dropped;
+    total.rays_truncated = checked.rays_truncated;
+    total.rays_unconfirmed = checked.rays_unconfirmed;
+    grid = std::move(second);
+  }
+  if (support)
+    total.cells_contested = keep_contested_cells(grid, *support, model.contested_support_log_odds);
+  return grid;
+}
+
+}  // namespace
+
+MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const Rig& rig,
+                           const SensorModel& model, const MapOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  MapStats stats = add_rays(grid, nullptr,
+                            convert_rays(grid, view, ray_geometry(rig), model, options.prior_probe),
+                            model, options);
+  stats.views = 1;
   stats.evidence_seconds = seconds_since(start);
   return stats;
 }
@@ -99,12 +181,13 @@ DenseGrid<float> build_map_from_ranges(const GridSpec& spec, const Rig& rig,
   spec.validate();
   model.validate();
   options.validate();
-  DenseGrid<float> grid(spec, 0.0f);
+  const std::vector<RayGeometry> geometry = ray_geometry(rig);
   MapStats total;
-  for (std::size_t v = 0; v < views.size(); ++v) {
-    total += add_view_evidence(grid, views[v], rig, model, options);
-    if (progress) progress("evidence", v + 1, views.size());
-  }
+  DenseGrid<float> grid =
+      build_grid(spec, views.size(), model, options, progress, total,
+                 [&](const DenseGrid<float>& g, std::size_t v) {
+                   return convert_rays(g, views[v], geometry, model, options.prior_probe);
+                 });
   if (stats) *stats = total;
   return grid;
 }
@@ -125,15 +208,16 @@ DenseGrid<float> build_map(const io::Dataset& dataset, const std::vector<std::si
     auto stereo = std::make_shared<StereoRanger>(dataset.rig, options.stereo);
     ranger = [stereo](const io::Dataset& d, std::size_t v) { return stereo->range_view(d, v); };
   }
-  DenseGrid<float> grid(dataset.grid, 0.0f);
+  const std::vector<RayGeometry> geometry = ray_geometry(dataset.rig);
   MapStats total;
-  for (std::size_t n = 0; n < views.size(); ++n) {
-    const auto start = std::chrono::steady_clock::now();
-    const ViewRanges ranges = ranger(dataset, views[n]);
-    total.ranging_seconds += seconds_since(start);
-    total += add_view_evidence(grid, ranges, dataset.rig, model, options);
-    if (progress) progress("map views", n + 1, views.size());
-  }
+  DenseGrid<float> grid =
+      build_grid(dataset.grid, views.size(), model, options, progress, total,
+                 [&](const DenseGrid<float>& g, std::size_t n) {
+                   const auto start = std::chrono::steady_clock::now();
+                   const ViewRanges ranges = ranger(dataset, views[n]);
+                   total.ranging_seconds += seconds_since(start);
+                   return convert_rays(g, ranges, geometry, model, options.prior_probe);
+                 });
   if (stats) *stats = total;
   return grid;
 }

@@ -55,6 +55,14 @@ const std::vector<SensorParameter>& sensor_parameters() {
       {"max_range_m", &SensorModel::max_range_m, 0.1, 100.0, "m"},
       {"cell_clamp", &SensorModel::cell_clamp, 0.5, 100.0, "log-odds"},
       {"prior_probe_scale", &SensorModel::prior_probe_scale, 0.0, 20.0, "1/log-odds"},
+      {"consistency_free_log_odds", &SensorModel::consistency_free_log_odds, -100.0, 100.0,
+       "log-odds"},
+      {"consistency_confirm_log_odds", &SensorModel::consistency_confirm_log_odds, -100.0, 100.0,
+       "log-odds"},
+      {"consistency_occupied_log_odds", &SensorModel::consistency_occupied_log_odds, 0.0, 100.0,
+       "log-odds"},
+      {"contested_support_log_odds", &SensorModel::contested_support_log_odds, 0.0, 15.0,
+       "log-odds"},
   };
   return params;
 }

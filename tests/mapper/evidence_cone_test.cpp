@@ -190,6 +190,7 @@ TEST(EvidenceCone, EmptyEvidenceOfAnUncertainPeakIsWeaker) {
 
 TEST(EvidenceCone, NarrowEmptyPartSparesNeighbouringCells) {
   SensorModel m;
+  m.min_half_width_cells = 0.75;  // the occupied part reaches one cell beside the axis
   m.empty_min_half_width_cells = 0.0;
   m.lateral_edge_cells = 0.5;
   const GridSpec spec = test_grid();

@@ -72,12 +72,13 @@ std::vector<ViewRanges> wall_views(int count = 4) {
 TEST(MapBuilderViews, WallIsOccupiedAndTheSpaceInFrontEmpty) {
   const SensorModel m;
   MapStats stats;
-  // Eight views: empty evidence is weak per ray (a wrong far range must not carve a surface
-  // in one glance), so free space needs a few views to become empty.
+  // Sixteen views: empty evidence is weak per ray and carves only the cells its axis passes
+  // near (a wrong far range must not carve a surface in one glance), so free space needs
+  // many rays to become empty.
   const auto g =
-      build_map_from_ranges(wall_grid(), test_rig(), wall_views(8), m, MapOptions(), {}, &stats);
-  EXPECT_EQ(stats.views, 8u);
-  EXPECT_GT(stats.rays_added, 6000u);
+      build_map_from_ranges(wall_grid(), test_rig(), wall_views(16), m, MapOptions(), {}, &stats);
+  EXPECT_EQ(stats.views, 16u);
+  EXPECT_GT(stats.rays_added, 12000u);
   const Thresholds th;
   std::size_t wall_occ = 0, wall_seen = 0, front_empty = 0, front_seen = 0, front_occ = 0;
   for (int k = 0; k < 48; ++k)
@@ -133,6 +134,45 @@ TEST(MapBuilderViews, PriorProbeReducesFalseOccupiedInFrontOfTheWall) {
     return n;
   };
   EXPECT_LT(false_occupied(true), false_occupied(false));
+}
+
+TEST(MapBuilderViews, ConsistencyPassKeepsWrongFarRangesFromCarvingTheWall) {
+  // The upper part of the wall (rays rising more than 0.1) is matched mostly wrongly, as a
+  // bare wall seen from afar can be: nine rays in ten match better somewhere 0.2-2.3 m behind
+  // it (scattered: no two agree) than on it.
+  std::vector<ViewRanges> views = wall_views(16);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (ViewRanges& v : views)
+    for (RangedFeature& f : v.features) {
+      if (f.direction_world.z() < 0.1 || u01(rng) > 0.9) continue;
+      const double r = f.ranges[f.best] + 0.2 + u01(rng) * 2.1;
+      const int far =
+          int(std::lower_bound(f.ranges.begin(), f.ranges.end(), float(r)) - f.ranges.begin());
+      f.costs[f.best] = 6.0f;  // clearly worse: the posterior is all at the wrong range
+      f.best = std::min(far, int(f.ranges.size()) - 1);
+      f.costs[f.best] = 3.0f;
+    }
+  GridSpec deep = wall_grid();
+  deep.dims.x() = 256;  // 5.12 m: the wrong ranges lie inside the grid
+  auto wall_empty = [&](bool consistency, MapStats* stats) {
+    MapOptions o;
+    o.consistency_pass = consistency;
+    SensorModel m;
+    m.contested_support_log_odds = 0;  // the pass alone
+    const auto g = build_map_from_ranges(deep, test_rig(), views, m, o, {}, stats);
+    std::size_t n = 0;
+    for (std::size_t c = 0; c < g.size(); ++c) n += (c % 256 == 100 && g[c] < -0.5f);
+    return n;
+  };
+  MapStats one, two;
+  const std::size_t carved_one_pass = wall_empty(false, &one);
+  const std::size_t carved_two_passes = wall_empty(true, &two);
+  EXPECT_GT(carved_one_pass, 50u);
+  // About 40% fewer here, where the wrong rays outnumber the right ones nine to one.
+  EXPECT_LT(carved_two_passes, carved_one_pass * 3 / 4);
+  EXPECT_EQ(one.rays_dropped + one.rays_unconfirmed + one.rays_truncated, 0u);
+  EXPECT_GT(two.rays_dropped + two.rays_unconfirmed, 1000u);
 }
 
 TEST(MapBuilderViews, ViewListsParseIndicesRangesAndIds) {

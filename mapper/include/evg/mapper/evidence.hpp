@@ -7,6 +7,7 @@
 // against (every cell of the cone's bounding box, analytic backbone).
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "evg/core/grid.hpp"
@@ -40,6 +41,8 @@ struct EvidenceRay {
   std::vector<RangePeak> peaks;   ///< sorted by range
   double t_begin = 0;             ///< evidence starts here along the ray [m]
   double t_end = 0;               ///< and ends here [m]
+  /// No empty evidence beyond this range [m] (the consistency pass sets it).
+  double empty_end = std::numeric_limits<double>::infinity();
   [[nodiscard]] bool empty() const { return peaks.empty() || !(t_end > t_begin); }
 };
 
@@ -88,7 +91,18 @@ void rasterise_cone(const EvidenceRay& ray, const SensorModel& model, const Grid
 void rasterise_cone_reference(const EvidenceRay& ray, const SensorModel& model,
                               const GridSpec& spec, std::vector<CellEvidence>& out);
 
-/// Adds the evidence in order, keeping every cell within [-clamp, clamp].
-void apply_evidence(DenseGrid<float>& grid, const std::vector<CellEvidence>& evidence, float clamp);
+/// Occupied support is counted in steps of 1 / kSupportSteps log-odds, saturating at 255 steps.
+inline constexpr double kSupportSteps = 16.0;
+
+/// Adds the evidence in order, keeping every cell within [-clamp, clamp]. With `support`
+/// (of the grid's shape), also sums each positive addition there (the cell's occupied support).
+void apply_evidence(DenseGrid<float>& grid, const std::vector<CellEvidence>& evidence, float clamp,
+                    DenseGrid<std::uint8_t>* support = nullptr);
+
+/// Contested cells are not free: a cell whose occupied support reaches `min_support`
+/// [log-odds] keeps log-odds >= 0 however many rays passed through it (a leaf, the partly
+/// occupied cell at a surface). Returns the number of cells raised.
+std::size_t keep_contested_cells(DenseGrid<float>& grid, const DenseGrid<std::uint8_t>& support,
+                                 double min_support);
 
 }  // namespace evg::mapper

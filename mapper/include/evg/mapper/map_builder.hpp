@@ -22,6 +22,7 @@ using ViewRanger = std::function<ViewRanges(const io::Dataset&, std::size_t view
 
 struct MapOptions {
   bool prior_probe = false;       ///< probe the grid for each ray's prior (else the default)
+  bool consistency_pass = true;   ///< add every ray again, checked against the first pass
   std::size_t batch_rays = 2048;  ///< rays rasterised per batch (bounds the buffer memory)
   ViewRanger ranger;              ///< empty: the stereo front end with `stereo`
   StereoParams stereo;            ///< parameters of the default front end
@@ -31,15 +32,20 @@ struct MapOptions {
 /// What adding evidence did.
 struct MapStats {
   std::size_t views = 0;
-  std::size_t rays_added = 0;    ///< rays that put a cone into the grid
-  std::size_t rays_skipped = 0;  ///< no valid curve, too far, or too unsure
-  std::size_t cell_updates = 0;  ///< cell additions, summed over rays
-  double ranging_seconds = 0;    ///< wall time in the stereo front end [s]
-  double evidence_seconds = 0;   ///< wall time converting and adding evidence [s]
+  std::size_t rays_added = 0;        ///< rays that put a cone into the grid
+  std::size_t rays_skipped = 0;      ///< no valid curve, too far, or too unsure
+  std::size_t rays_dropped = 0;      ///< consistency pass: peak where the views saw free space
+  std::size_t rays_truncated = 0;    ///< consistency pass: empty evidence stopped at a surface
+  std::size_t rays_unconfirmed = 0;  ///< consistency pass: peak not confirmed, no empty evidence
+  std::size_t cells_contested = 0;   ///< cells kept from free by their occupied support
+  std::size_t cell_updates = 0;      ///< cell additions, summed over rays
+  double ranging_seconds = 0;        ///< wall time in the stereo front end [s]
+  double evidence_seconds = 0;       ///< wall time converting and adding evidence [s]
   MapStats& operator+=(const MapStats& o);
 };
 
-/// Adds one view's rays to `grid`. `rig` gives each interest camera's focal length and baseline.
+/// Adds one view's rays to `grid` (one pass, no contested-cell rule: the raw evidence). `rig`
+/// gives each interest camera's focal length and baseline.
 MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const Rig& rig,
                            const SensorModel& model, const MapOptions& options);
 

@@ -28,8 +28,8 @@ struct SensorModel {
   // Cross-section and cone.
   double cone_half_width_px = 1.0;      ///< cone half angle, in interest-camera pixels [px]
   double occupied_lateral_scale = 1.5;  ///< occupied part of the cross-section is this much wider
-  double min_half_width_cells = 0.75;   ///< occupied part's half width never below this [cells]
-  double empty_min_half_width_cells = 0.75;  ///< empty part's half width never below this [cells]
+  double min_half_width_cells = 0.5;    ///< occupied part's half width never below this [cells]
+  double empty_min_half_width_cells = 0.35;  ///< empty part's half width never below this [cells]
   double lateral_edge_cells = 0.5;  ///< soft edge: weight falls from 1 to 0 over this [cells]
 
   // Range limits.
@@ -39,6 +39,14 @@ struct SensorModel {
   // The grid.
   double cell_clamp = 8.0;         ///< cell log-odds are kept within [-clamp, +clamp] [1]
   double prior_probe_scale = 0.5;  ///< Prior Probe: p = 1 / (1 + exp(-scale * L)) [1/log-odds]
+
+  // Consistency pass (map option): each ray checked against the first pass's grid.
+  double consistency_free_log_odds = -1.0;     ///< drop a ray whose peak the first pass holds below
+  double consistency_confirm_log_odds = 0.3;   ///< a ray whose peak is held below: no empty
+  double consistency_occupied_log_odds = 0.5;  ///< stop empty evidence at a cell held above
+
+  // Contested cells: never free once rays have put this much occupied evidence in them.
+  double contested_support_log_odds = 0.1;  ///< occupied support that keeps a cell >= 0 (0: off)
 
   /// Throws evg::InputError naming `where` and the bad key.
   void validate(const std::string& where = "sensor model") const;
