@@ -188,8 +188,9 @@ std::vector<InterestPoint> pick_interest_points(const std::vector<MatchImage>& i
   if (images.size() != sectors.cameras.size())
     throw ShapeError("interest: " + std::to_string(images.size()) + " images for " +
                      std::to_string(sectors.cameras.size()) + " cameras");
-  std::vector<InterestPoint> points;
-  for (std::size_t slot = 0; slot < images.size(); ++slot) {
+  // Cameras side by side; each camera's maxima in raster order, then one sort (a total order).
+  std::vector<std::vector<InterestPoint>> per_slot(images.size());
+  tbb::parallel_for(std::size_t(0), images.size(), [&](std::size_t slot) {
     const ImageF var = colour_variance(images[slot], params.variance_radius_px);
     const auto& owner = sectors.owner[slot];
     const int cam = sectors.cameras[slot];
@@ -197,8 +198,10 @@ std::vector<InterestPoint> pick_interest_points(const std::vector<MatchImage>& i
       for (int x = margin_px; x < var.width - margin_px; ++x)
         if (owner.at(x, y) == cam && var.at(x, y) >= params.min_variance &&
             is_local_max(var, x, y, params.nms_radius_px))
-          points.push_back({int(slot), x, y, var.at(x, y)});
-  }
+          per_slot[slot].push_back({int(slot), x, y, var.at(x, y)});
+  });
+  std::vector<InterestPoint> points;
+  for (const auto& p : per_slot) points.insert(points.end(), p.begin(), p.end());
   std::sort(points.begin(), points.end(), stronger);
   if (params.spread_cell_px > 0) points = round_robin_over_cells(points, params.spread_cell_px);
   if (points.size() > std::size_t(params.max_features)) points.resize(params.max_features);

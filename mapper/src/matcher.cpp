@@ -1,7 +1,7 @@
 // The fast matcher: exact integer window SSDs over 16-bit fixed-point images (one dot product
-// per window; sums of squares and means from a per-pixel table); per feature and camera every
-// pixel of the fine-search strip (the union of all hypotheses' discs, which overlap) costed once,
-// in raster order; TBB over features in raster order.
+// per window; sums of squares and means from per-pixel planes); per feature and camera every
+// pixel of the fine-search strip (each row's span of the union of all hypotheses' discs, which
+// overlap) costed once, a row at a time with vector code; TBB over features in raster order.
 #include "evg/mapper/matcher.hpp"
 
 #include <tbb/blocked_range.h>
@@ -23,16 +23,13 @@ namespace {
 
 // One feature's fine-search strip in one camera: the track's rounded centre per hypothesis
 // and the window cost of every pixel some hypothesis' disc covers. Costs live in the strip's
-// bounding box; per box row only the interval [row_lo, row_hi] the discs reach is touched.
+// bounding box; per box row only the interval [row_lo, row_hi] the discs reach is costed.
 struct Strip {
-  static constexpr float kNotNeeded = -1.0f;
-  static constexpr float kNeeded = -2.0f;
   std::vector<Eigen::Vector2i> centre;  // per hypothesis
   std::vector<Eigen::Vector2f> frac;    // centre - nominal, per hypothesis
   std::vector<char> visible;            // per hypothesis
   std::vector<float> cost;              // bounding box, row-major
   std::vector<int> row_lo, row_hi;      // per box row: pixels the discs reach
-  std::vector<std::int64_t> dots;       // one row's window dot products
   int x0 = 0, y0 = 0, width = 0, height = 0;
   [[nodiscard]] float& at(int x, int y) {
     return cost[std::size_t(y - y0) * width + std::size_t(x - x0)];
@@ -51,13 +48,6 @@ struct SlotData {
   WindowStatsTable stats;
 };
 
-// The feature being matched: its patch and its window's stats.
-struct FeatureWindow {
-  const std::int16_t* patch;
-  std::int64_t energy;
-  const WindowStats& stats;
-};
-
 // Everything constant over one view's features.
 struct ViewKernel {
   const MatchView& view;
@@ -69,22 +59,6 @@ struct ViewKernel {
   float samples;               // window pixels times channels
   float penalty;               // per px^2 of fine offset
   std::vector<int> disc_half;  // fine-search disc: half width of the row at dy + radius
-
-  // Window cost at pixel t of slot j [grey levels^2], given the window's dot product with the
-  // feature's patch.
-  float cost(const FeatureWindow& a, int j, const Eigen::Vector2i& t, std::int64_t dot) const {
-    const SlotData& s = slots[j];
-    const WindowStats& b = s.stats.at(t.x(), t.y());
-    const std::int64_t ssd_fixed = a.energy + s.stats.energy(t.x(), t.y()) - 2 * dot;
-    const float ssd = float(double(ssd_fixed) * (1.0 / (kFixedPerGrey * kFixedPerGrey)));
-    float correction = 0;
-    for (int c = 0; c < s.image.channels; ++c) {
-      const float d = a.stats.mean[c] - b.mean[c];
-      const float m = std::clamp(d, -clip, clip);
-      correction += 2 * m * d - m * m;
-    }
-    return std::max(0.0f, ssd - area * correction) / samples;
-  }
 };
 
 ViewKernel make_kernel(const MatchView& view, const MatchSetup& setup) {
@@ -132,7 +106,7 @@ void place_strip(const ViewKernel& k, const Track& t, const std::vector<float>& 
   strip.x0 = lo_x - radius, strip.y0 = lo_y - radius;
   strip.width = std::max(0, hi_x - lo_x + 2 * radius + 1);
   strip.height = std::max(0, hi_y - lo_y + 2 * radius + 1);
-  strip.cost.resize(std::size_t(strip.width) * strip.height);  // rows touched are set below
+  strip.cost.resize(std::size_t(strip.width) * strip.height);  // row intervals: cost_strip
   strip.row_lo.assign(strip.height, std::numeric_limits<int>::max());
   strip.row_hi.assign(strip.height, std::numeric_limits<int>::min());
   for (int h = 0; h < n; ++h) {
@@ -144,38 +118,29 @@ void place_strip(const ViewKernel& k, const Track& t, const std::vector<float>& 
       strip.row_hi[row] = std::max(strip.row_hi[row], q.x() + half);
     }
   }
-  for (int row = 0; row < strip.height; ++row)
-    if (strip.row_lo[row] <= strip.row_hi[row])
-      std::fill(&strip.at(strip.row_lo[row], strip.y0 + row),
-                &strip.at(strip.row_hi[row], strip.y0 + row) + 1, Strip::kNotNeeded);
 }
 
-// Costs every pixel some disc covers, once, row by row (memory order), fetching the window
-// stats a few rows ahead: each row's first stats record is otherwise a cache miss.
-void cost_strip(const ViewKernel& k, const FeatureWindow& a, int slot, Strip& strip) {
+// Costs every pixel of each row's interval (the rare gaps between discs cost a little), row
+// by row (memory order), fetching the window stats a few rows ahead: each row's first stats
+// are otherwise a cache miss.
+void cost_strip(const ViewKernel& k, const CostTerms& a, const std::int16_t* patch, int slot,
+                Strip& strip) {
   constexpr int kAhead = 3;
-  for (std::size_t h = 0; h < strip.centre.size(); ++h)
-    if (strip.visible[h])
-      for (const Eigen::Vector2i& o : k.offsets)
-        strip.at(strip.centre[h].x() + o.x(), strip.centre[h].y() + o.y()) = Strip::kNeeded;
   const SlotData& s = k.slots[slot];
   const auto prefetch_row = [&](int row) {
     if (row >= strip.height || strip.row_lo[row] > strip.row_hi[row]) return;
-    for (int x = strip.row_lo[row]; x <= strip.row_hi[row] + 3; x += 4)
-      __builtin_prefetch(&s.stats.at(std::min(x, strip.row_hi[row]), strip.y0 + row));
+    const std::size_t lo = s.stats.index(strip.row_lo[row], strip.y0 + row);
+    const std::size_t hi = s.stats.index(strip.row_hi[row], strip.y0 + row);
+    for (std::size_t i = lo; i <= hi + 7; i += 8) __builtin_prefetch(&s.stats.energy_plane[i]);
+    for (int c = 0; c < s.stats.channels; ++c)
+      for (std::size_t i = lo; i <= hi + 15; i += 16) __builtin_prefetch(&s.stats.mean_plane[c][i]);
   };
   for (int row = 0; row < kAhead; ++row) prefetch_row(row);
   for (int row = 0; row < strip.height; ++row) {
     prefetch_row(row + kAhead);
     if (strip.row_lo[row] > strip.row_hi[row]) continue;  // no disc reaches this row
     const int y = strip.y0 + row, lo = strip.row_lo[row], count = strip.row_hi[row] - lo + 1;
-    // Every pixel of the row's interval at once (the rare gaps between discs cost a little).
-    strip.dots.resize(std::size_t(count));
-    window_dot_run(a.patch, s.image.at(lo, y), s.image.channels, count, s.spans.data(),
-                   int(s.spans.size()), strip.dots.data());
-    float* c = &strip.at(lo, y);
-    for (int i = 0; i < count; ++i)
-      if (c[i] == Strip::kNeeded) c[i] = k.cost(a, slot, Eigen::Vector2i(lo + i, y), strip.dots[i]);
+    window_costs_row(patch, a, s.image, s.spans, s.stats, lo, y, count, &strip.at(lo, y));
   }
 }
 
@@ -208,11 +173,13 @@ RangedFeature match_one(const ViewKernel& k, const InterestPoint& ip, Scratch& s
   f.costs.assign(f.ranges.size(), 0.0f);
   const SlotData& own = k.slots[ip.slot];
   gather_patch(own.image.at(ip.x, ip.y), own.spans, &scratch.patch);
-  const FeatureWindow a{scratch.patch.data(), own.stats.energy(ip.x, ip.y),
-                        own.stats.at(ip.x, ip.y)};
+  CostTerms a;
+  a.energy = own.stats.energy(ip.x, ip.y);
+  for (int c = 0; c < 3; ++c) a.mean[c] = own.stats.mean(c, ip.x, ip.y);
+  a.channels = own.image.channels, a.clip = k.clip, a.area = k.area, a.samples = k.samples;
   for (const Track& t : feature_tracks(view, ip.slot, f.direction_world)) {
     place_strip(k, t, f.ranges, scratch.strip);
-    cost_strip(k, a, t.slot, scratch.strip);
+    cost_strip(k, a, scratch.patch.data(), t.slot, scratch.strip);
     add_fine_search(k, scratch.strip, f.costs);
   }
   const auto best = std::min_element(f.costs.begin(), f.costs.end());  // the first minimum

@@ -1,4 +1,6 @@
 // Windows, window means, rays, tracks and range hypotheses: what both matchers share.
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -72,18 +74,18 @@ MatchImage window_means(const MatchImage& image, const MatchWindow& window) {
   MatchImage out(image.width, image.height, image.border, image.channels);
   const int padded_w = image.width + 2 * image.border;
   const int rows = image.height + 2 * image.border;
-  // Per padded row and channel, prefix sums of the row in double.
+  // Per padded row and channel, prefix sums of the row in double (rows in parallel).
   std::vector<double> prefix(std::size_t(rows) * (padded_w + 1) * 3, 0.0);
   auto P = [&](int row, int x, int c) -> double& {
     return prefix[(std::size_t(row) * (padded_w + 1) + x) * 3 + c];
   };
-  for (int row = 0; row < rows; ++row) {
+  tbb::parallel_for(0, rows, [&](int row) {
     const float* px = image.data.data() + std::size_t(row) * image.stride();
     for (int x = 0; x < padded_w; ++x)
       for (int c = 0; c < 3; ++c) P(row, x + 1, c) = P(row, x, c) + px[4 * x + c];
-  }
+  });
   const double inv_area = 1.0 / window.area;
-  for (int y = 0; y < image.height; ++y)
+  tbb::parallel_for(0, image.height, [&](int y) {
     for (int x = 0; x < image.width; ++x) {
       double sum[3] = {0, 0, 0};
       for (const WindowRun& run : window.runs) {
@@ -95,6 +97,7 @@ MatchImage window_means(const MatchImage& image, const MatchWindow& window) {
       float* m = out.at(x, y);
       for (int c = 0; c < 3; ++c) m[c] = float(sum[c] * inv_area);
     }
+  });
   return out;
 }
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "matcher_kernel_avx512.hpp"
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #define EVG_HAVE_X86 1
@@ -13,9 +15,32 @@
 namespace evg::mapper {
 namespace {
 
-constexpr int kLanes = 16;
+constexpr int kLanes = 16;  // an AVX2 vector of int16
 
-int lanes_for(int values) { return (values + kLanes - 1) / kLanes * kLanes; }
+#ifdef EVG_HAVE_X86
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+bool cpu_has_avx512vnni() {
+  static const bool has = avx512::available();
+  return has;
+}
+#endif
+
+int lane_width() {
+#ifdef EVG_HAVE_X86
+  static const int width = cpu_has_avx512vnni() ? 2 * kLanes : kLanes;
+  return width;
+#else
+  return kLanes;
+#endif
+}
+
+int lanes_for(int values) {
+  const int w = lane_width();
+  return (values + w - 1) / w * w;
+}
 
 #ifdef EVG_HAVE_X86
 __attribute__((target("avx2"))) __m256i widen_add(__m256i acc64, __m256i acc32) {
@@ -44,7 +69,7 @@ __attribute__((target("avx2"))) void window_dot_group_avx2(const std::int16_t* p
   int pending = 0;
   for (int s = 0; s < span_count; ++s) {
     const std::int16_t* b = first_centre + spans[s].offset;
-    const int lanes = lanes_for(spans[s].values);
+    const int lanes = lanes_for(spans[s].values);  // the patch layout's, 16 or 32
     for (int k = 0; k < lanes; k += kLanes) {
       const __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(patch + k));
       for (int n = 0; n < N; ++n) {
@@ -77,13 +102,11 @@ __attribute__((target("avx2"))) void window_dot_run_avx2(const std::int16_t* pat
     window_dot_group_avx2<1>(patch, first_centre + i * step, step, spans, span_count, out + i);
 }
 
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
 #endif
 
 }  // namespace
+
+int patch_lane_width() { return lane_width(); }
 
 PackedImage pack_image(const MatchImage& image) {
   PackedImage out;
@@ -133,6 +156,11 @@ std::int64_t window_dot_portable(const std::int16_t* patch, const std::int16_t* 
 std::int64_t window_dot(const std::int16_t* patch, const std::int16_t* centre,
                         const PackedSpan* spans, int span_count) {
 #ifdef EVG_HAVE_X86
+  if (cpu_has_avx512vnni()) {
+    std::int64_t out = 0;
+    avx512::window_dot_run(patch, centre, 0, 1, spans, span_count, &out);
+    return out;
+  }
   if (cpu_has_avx2()) {
     std::int64_t out = 0;
     window_dot_group_avx2<1>(patch, centre, 0, spans, span_count, &out);
@@ -146,6 +174,8 @@ void window_dot_run(const std::int16_t* patch, const std::int16_t* first_centre,
                     std::ptrdiff_t step, int count, const PackedSpan* spans, int span_count,
                     std::int64_t* out) {
 #ifdef EVG_HAVE_X86
+  if (cpu_has_avx512vnni())
+    return avx512::window_dot_run(patch, first_centre, step, count, spans, span_count, out);
   if (cpu_has_avx2())
     return window_dot_run_avx2(patch, first_centre, step, count, spans, span_count, out);
 #endif
@@ -155,6 +185,7 @@ void window_dot_run(const std::int16_t* patch, const std::int16_t* first_centre,
 
 const char* window_dot_isa() {
 #ifdef EVG_HAVE_X86
+  if (cpu_has_avx512vnni()) return "avx512vnni";
   if (cpu_has_avx2()) return "avx2";
 #endif
   return "portable";
@@ -185,10 +216,9 @@ WindowStatsTable window_stats(const PackedImage& image, const MatchWindow& windo
   });
   WindowStatsTable table;
   table.width = w;
-  table.stats.resize(std::size_t(w) * h);
-  const std::int64_t max_value = 255 * kFixedPerGrey;
-  const bool wide = std::int64_t(window.area) * nc * max_value * max_value > 0xffffffffLL;
-  if (wide) table.wide_energy.assign(std::size_t(w) * h, 0);
+  table.channels = nc;
+  table.energy_plane.assign(std::size_t(w) * h, 0.0);
+  for (auto& plane : table.mean_plane) plane.assign(std::size_t(w) * h, 0.0f);
   const double to_mean = 1.0 / (double(window.area) * kFixedPerGrey);
   tbb::parallel_for(r, std::max(r, h - r), [&](int y) {
     for (int x = r; x < w - r; ++x) {
@@ -199,17 +229,52 @@ WindowStatsTable window_stats(const PackedImage& image, const MatchWindow& windo
         const std::int64_t* lo = p + 4 * (x + run.dx0);
         for (int k = 0; k < 4; ++k) sum[k] += hi[k] - lo[k];
       }
-      const std::size_t i = std::size_t(y) * w + x;
-      WindowStats& s = table.stats[i];
-      for (int c = 0; c < 3; ++c) s.mean[c] = float(double(sum[1 + c]) * to_mean);
-      if (wide) {
-        table.wide_energy[i] = sum[0];
-      } else {
-        s.energy = std::uint32_t(sum[0]);
-      }
+      const std::size_t i = table.index(x, y);
+      table.energy_plane[i] = double(sum[0]);  // exact: below 2^53
+      for (int c = 0; c < 3; ++c) table.mean_plane[c][i] = float(double(sum[1 + c]) * to_mean);
     }
   });
   return table;
+}
+
+float window_cost_portable(const CostTerms& a, const WindowStatsTable& stats, int x, int y,
+                           std::int64_t dot) {
+  const double ssd_fixed = a.energy + stats.energy(x, y) - 2.0 * double(dot);
+  const float ssd = float(ssd_fixed * (1.0 / (kFixedPerGrey * kFixedPerGrey)));
+  float correction = 0;
+  for (int c = 0; c < a.channels; ++c) {
+    const float d = a.mean[c] - stats.mean(c, x, y);
+    const float m = std::min(std::max(d, -a.clip), a.clip);
+    correction += 2.0f * m * d - m * m;
+  }
+  return std::max(0.0f, ssd - a.area * correction) / a.samples;
+}
+
+void window_costs_run(const CostTerms& a, const WindowStatsTable& stats, int x, int y, int count,
+                      const std::int64_t* dots, float* out) {
+#ifdef EVG_HAVE_X86
+  if (cpu_has_avx512vnni()) return avx512::window_costs_run(a, stats, x, y, count, dots, out);
+#endif
+  for (int i = 0; i < count; ++i) out[i] = window_cost_portable(a, stats, x + i, y, dots[i]);
+}
+
+void window_costs_row(const std::int16_t* patch, const CostTerms& a, const PackedImage& image,
+                      const std::vector<PackedSpan>& spans, const WindowStatsTable& stats, int x,
+                      int y, int count, float* out) {
+#ifdef EVG_HAVE_X86
+  // Fused where every lane's sum stays inside int32 (32 vectors of two products of 4080^2).
+  if (cpu_has_avx512vnni() && patch_lanes(spans) <= 32 * patch_lane_width())
+    return avx512::window_costs_row(patch, a, image, spans.data(), int(spans.size()), stats, x, y,
+                                    count, out);
+#endif
+  constexpr int kChunk = 64;
+  std::int64_t dots[kChunk];
+  for (int i = 0; i < count; i += kChunk) {
+    const int n = std::min(kChunk, count - i);
+    window_dot_run(patch, image.at(x + i, y), image.channels, n, spans.data(), int(spans.size()),
+                   dots);
+    window_costs_run(a, stats, x + i, y, n, dots, out + i);
+  }
 }
 
 }  // namespace evg::mapper

@@ -1,5 +1,7 @@
 #include "evg/mapper/stereo.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -27,7 +29,12 @@ std::vector<int> used_cameras(const Rig& rig, const StereoParams& params) {
 // Rounds to the matcher's fixed-point resolution (1/16 grey level), so that the fast matcher's
 // integer SSD is exact on the very images the reference matcher and the means read.
 void quantise(MatchImage& image) {
-  for (float& v : image.data) v = std::round(v * kFixedPerGrey) * (1.0f / kFixedPerGrey);
+  const std::size_t rows = std::size_t(image.height + 2 * image.border), stride = image.stride();
+  tbb::parallel_for(std::size_t(0), rows, [&](std::size_t row) {
+    float* v = image.data.data() + row * stride;
+    for (std::size_t i = 0; i < stride; ++i)
+      v[i] = std::round(v[i] * kFixedPerGrey) * (1.0f / kFixedPerGrey);
+  });
 }
 
 }  // namespace
@@ -65,14 +72,20 @@ MatchView StereoRanger::prepare(const std::vector<ImageU8>& raw, const Pose& T_w
                      std::to_string(ideal.size()) + " cameras");
   MatchView view;
   view.cameras = cameras();
+  const std::size_t n = view.cameras.size();
   for (int cam : view.cameras) {
     view.models.push_back(ideal.cameras[cam].model);
     view.T_world_camera.push_back(ideal.T_world_camera(T_world_rig, cam));
-    view.images.push_back(
-        rectifier_.rectify(cam, raw[cam], setup_.border_px(), setup_.params.colour));
-    quantise(view.images.back());
-    view.means.push_back(window_means(view.images.back(), setup_.window));
   }
+  view.images.resize(n);
+  view.means.resize(n);
+  // Cameras side by side (each stage is parallel inside too, so three cameras fill two cores).
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t slot) {
+    const int cam = view.cameras[slot];
+    view.images[slot] = rectifier_.rectify(cam, raw[cam], setup_.border_px(), setup_.params.colour);
+    quantise(view.images[slot]);
+    view.means[slot] = window_means(view.images[slot], setup_.window);
+  });
   return view;
 }
 

@@ -1,7 +1,9 @@
 // The fast matcher (SIMD windows, cost cache, TBB) against the plain double-precision loops.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "evg/core/error.hpp"
 #include "evg/mapper/matcher_kernel.hpp"
@@ -107,10 +109,53 @@ TEST(WindowKernel, VectorisedEqualsPortableAndExact) {
                                             int(spans.size())));
     EXPECT_EQ(run[5], exact);
     const WindowStatsTable stats = window_stats(packed, window);
-    EXPECT_TRUE(stats.wide_energy.empty());  // 69 x 3 values fit 32 bits
-    EXPECT_EQ(stats.energy(cx, cy), energy);
-    EXPECT_FLOAT_EQ(stats.at(cx, cy).mean[1], float(sum_g) / (window.area * kFixedPerGrey));
-    EXPECT_EQ(stats.energy(0, 0), 0);  // the window would leave the image
+    EXPECT_EQ(stats.energy(cx, cy), double(energy));
+    EXPECT_FLOAT_EQ(stats.mean(1, cx, cy), float(sum_g) / (window.area * kFixedPerGrey));
+    EXPECT_EQ(stats.energy(0, 0), 0.0);  // the window would leave the image
+  }
+}
+
+// The row cost kernel (vector code where the CPU has it, with a masked tail) against the
+// plain formula, and the formula against its definition, with clipped and unclipped means.
+TEST(WindowKernel, RowCostsEqualPlainFormula) {
+  MatchImage img(40, 20, 0, 3);
+  for (std::size_t i = 0; i < img.data.size(); ++i)
+    img.data[i] = (i % 4 == 3) ? 0.0f : float((i * 7919) % 4081) / kFixedPerGrey;
+  for (int x = 20; x < 40; ++x)
+    for (int y = 0; y < 20; ++y) img.at(x, y)[2] = 250.0f;  // far beyond the clip
+  const PackedImage packed = pack_image(img);
+  const MatchWindow window = MatchWindow::make(65, true);
+  const auto spans = packed_spans(window, packed);
+  const WindowStatsTable stats = window_stats(packed, window);
+  std::vector<std::int16_t> patch;
+  gather_patch(packed.at(6, 8), spans, &patch);
+  CostTerms a;
+  a.energy = stats.energy(6, 8);
+  for (int c = 0; c < 3; ++c) a.mean[c] = stats.mean(c, 6, 8);
+  a.clip = 20, a.area = float(window.area), a.samples = float(3 * window.area);
+  const int x0 = 5, y = 9, count = 27;  // three vectors of 8 and a tail of 3
+  std::vector<std::int64_t> dots(count);
+  window_dot_run(patch.data(), packed.at(x0, y), 3, count, spans.data(), int(spans.size()),
+                 dots.data());
+  std::vector<float> costs(count + 1, -1.0f), fused(count + 1, -1.0f);
+  window_costs_run(a, stats, x0, y, count, dots.data(), costs.data());
+  window_costs_row(patch.data(), a, packed, spans, stats, x0, y, count, fused.data());
+  EXPECT_EQ(costs[count], -1.0f);  // the masked tail writes nothing past the row
+  EXPECT_EQ(fused[count], -1.0f);
+  for (int i = 0; i < count; ++i) {
+    const float plain = window_cost_portable(a, stats, x0 + i, y, dots[i]);
+    EXPECT_NEAR(costs[i], plain, 1e-5 * (1 + plain)) << "pixel " << i;
+    EXPECT_EQ(fused[i], costs[i]) << "pixel " << i;
+    double direct = 0;  // sum of (a - b - m_c)^2 over the window, m_c the clipped mean difference
+    for (int c = 0; c < 3; ++c) {
+      const double m = std::clamp(double(a.mean[c]) - stats.mean(c, x0 + i, y), -20.0, 20.0);
+      for (const WindowRun& r : window.runs)
+        for (int dx = r.dx0; dx < r.dx0 + r.length; ++dx) {
+          const double d = img.at(6 + dx, 8 + r.dy)[c] - img.at(x0 + i + dx, y + r.dy)[c] - m;
+          direct += d * d;
+        }
+    }
+    EXPECT_NEAR(plain, direct / (3 * window.area), 1e-3 * (1 + plain)) << "pixel " << i;
   }
 }
 
@@ -129,8 +174,7 @@ TEST(WindowKernel, LargeBrightWindowDoesNotOverflow) {
   window_dot_run(patch.data(), packed.at(38, 40), 3, 5, spans.data(), int(spans.size()), run);
   for (const std::int64_t r : run) EXPECT_EQ(r, expected);
   const WindowStatsTable stats = window_stats(packed, window);
-  ASSERT_FALSE(stats.wide_energy.empty());
-  EXPECT_EQ(stats.energy(40, 40), expected);
+  EXPECT_EQ(stats.energy(40, 40), double(expected));
 }
 
 TEST(MatchWindow, RoundAndSquareAreas) {

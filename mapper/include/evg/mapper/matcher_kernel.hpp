@@ -4,8 +4,8 @@
 // window's sum of squared differences is exact integer arithmetic:
 //   sum (a - b)^2 = sum a^2 + sum b^2 - 2 sum a b,
 // with sum a^2 and sum b^2 from a per-pixel table (window_stats) and sum a b the one
-// product per window the kernel computes (AVX2 _mm256_madd_epi16 where the CPU has it, chosen
-// once at run time; portable code elsewhere).
+// product per window the kernel computes (AVX-512 VNNI _mm512_dpwssd_epi32 or AVX2
+// _mm256_madd_epi16 where the CPU has them, chosen once at run time; portable code elsewhere).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -20,10 +20,10 @@ namespace evg::mapper {
 inline constexpr int kFixedPerGrey = 16;
 
 /// A match image as fixed point: `channels` values per pixel (3 colour, 1 grey), rows back to
-/// back without borders; the buffer runs kSlack values past the last pixel so that a 16-lane
+/// back without borders; the buffer runs kSlack values past the last pixel so that a 32-lane
 /// load starting inside the image never leaves it.
 struct PackedImage {
-  static constexpr int kSlack = 16;
+  static constexpr int kSlack = 32;
   int width = 0;
   int height = 0;
   int channels = 3;
@@ -43,15 +43,18 @@ struct PackedSpan {
   int values = 0;
 };
 
-/// Values of the patch layout for `spans`: each span rounded up to a multiple of 16 lanes.
+/// Lanes per vector of the kernel window_dot() uses here: 32 (AVX-512), 16 (AVX2, portable).
+[[nodiscard]] int patch_lane_width();
+
+/// Values of the patch layout for `spans`: each span rounded up to patch_lane_width() lanes.
 [[nodiscard]] int patch_lanes(const std::vector<PackedSpan>& spans);
 
-/// The window around `centre` in patch layout (each span's values, then zeros to 16 lanes).
+/// The window around `centre` in patch layout (each span's values, then zeros to the lane width).
 void gather_patch(const std::int16_t* centre, const std::vector<PackedSpan>& spans,
                   std::vector<std::int16_t>* patch);
 
 /// Sum over the spans of patch * image, `patch` in patch layout, `centre` the window centre's
-/// first value in the image. Reads up to 15 values past each span's end (times the zero lanes).
+/// first value in the image. Reads up to 31 values past each span's end (times the zero lanes).
 [[nodiscard]] std::int64_t window_dot(const std::int16_t* patch, const std::int16_t* centre,
                                       const PackedSpan* spans, int span_count);
 
@@ -66,35 +69,53 @@ void window_dot_run(const std::int16_t* patch, const std::int16_t* first_centre,
                                                const std::int16_t* centre, const PackedSpan* spans,
                                                int span_count);
 
-/// Name of the instruction set window_dot() uses on this machine ("avx2" or "portable").
+/// Name of the instruction set window_dot() uses here ("avx512vnni", "avx2" or "portable").
 [[nodiscard]] const char* window_dot_isa();
 
 /// The window's rows as spans of an image's values.
 [[nodiscard]] std::vector<PackedSpan> packed_spans(const MatchWindow& window,
                                                    const PackedImage& image);
 
-/// What a window's cost needs besides its dot product with the patch, per pixel: 16 bytes, so
-/// that four neighbours share a cache line (the matcher's main memory traffic).
-struct alignas(16) WindowStats {
-  float mean[3] = {0, 0, 0};  ///< per channel [grey levels]
-  std::uint32_t energy = 0;   ///< sum of squared values [fixed-point steps^2], if it fits
-};
-
-/// Per pixel (row-major, width x height), the stats of the window centred there; zeros where
-/// the window would leave the image. Exact integer sums; means rounded once to float.
+/// What a window's cost needs besides its dot product with the patch, per pixel (row-major,
+/// width x height), as separate planes so that a row of windows is costed with vector loads:
+/// the window's sum of squared values [fixed-point steps^2] (an integer, exact in double) and
+/// its mean per channel [grey levels]. Zeros where the window would leave the image.
 struct WindowStatsTable {
   int width = 0;
-  std::vector<WindowStats> stats;
-  /// Only for windows whose sums of squares may exceed 32 bits (over 258 values): all energies.
-  std::vector<std::int64_t> wide_energy;
-  [[nodiscard]] const WindowStats& at(int x, int y) const {
-    return stats[std::size_t(y) * width + x];
-  }
-  [[nodiscard]] std::int64_t energy(int x, int y) const {
-    return wide_energy.empty() ? std::int64_t(at(x, y).energy)
-                               : wide_energy[std::size_t(y) * width + x];
-  }
+  int channels = 3;
+  std::vector<double> energy_plane;
+  std::vector<float> mean_plane[3];
+  [[nodiscard]] std::size_t index(int x, int y) const { return std::size_t(y) * width + x; }
+  [[nodiscard]] double energy(int x, int y) const { return energy_plane[index(x, y)]; }
+  [[nodiscard]] float mean(int c, int x, int y) const { return mean_plane[c][index(x, y)]; }
 };
+
+/// The feature's side of a window cost and the cost's constants.
+struct CostTerms {
+  double energy = 0;          ///< the feature window's sum of squares [fixed-point steps^2]
+  float mean[3] = {0, 0, 0};  ///< the feature window's means [grey levels]
+  int channels = 3;
+  float clip = 0;     ///< mean-difference clip [grey levels]
+  float area = 0;     ///< window pixels
+  float samples = 0;  ///< window pixels times channels
+};
+
+/// Window costs [grey levels^2] of `count` consecutive pixels of one row starting at (x, y),
+/// from their dot products with the patch: max(0, SSD - area * mean term) / samples, the
+/// mean term sum_c (2 m d - m^2) with d the channel's mean difference and m = clamp(d, clip).
+void window_costs_run(const CostTerms& a, const WindowStatsTable& stats, int x, int y, int count,
+                      const std::int64_t* dots, float* out);
+
+/// window_dot_run() and window_costs_run() in one: the costs of the `count` windows centred at
+/// (x, y), (x + 1, y), ... of `image` against `patch` (the matcher's inner loop; AVX-512 keeps
+/// the dot products in registers).
+void window_costs_row(const std::int16_t* patch, const CostTerms& a, const PackedImage& image,
+                      const std::vector<PackedSpan>& spans, const WindowStatsTable& stats, int x,
+                      int y, int count, float* out);
+
+/// One window's cost, the plain formula (window_costs_run's portable path and its test).
+[[nodiscard]] float window_cost_portable(const CostTerms& a, const WindowStatsTable& stats, int x,
+                                         int y, std::int64_t dot);
 
 [[nodiscard]] WindowStatsTable window_stats(const PackedImage& image, const MatchWindow& window);
 
