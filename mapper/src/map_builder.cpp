@@ -10,6 +10,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/mapper/evidence.hpp"
+#include "evg/mapper/evidence_batch.hpp"
 #include "evg/mapper/prior_probe.hpp"
 #include "evg/mapper/probability.hpp"
 #include "evg/mapper/stereo.hpp"
@@ -74,19 +75,10 @@ MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const
   MapStats stats;
   stats.views = 1;
   for (const EvidenceRay& r : rays) (r.empty() ? stats.rays_skipped : stats.rays_added)++;
-  const float clamp = float(model.cell_clamp);
+  ConeBatchScratch scratch;  // in ray order per cell: deterministic sums and clamps
   for (std::size_t first = 0; first < rays.size(); first += options.batch_rays) {
-    const std::size_t end = std::min(rays.size(), first + options.batch_rays);
-    const std::size_t tasks = (end - first + kRaysPerTask - 1) / kRaysPerTask;
-    std::vector<std::vector<CellEvidence>> buffers(tasks);
-    tbb::parallel_for(std::size_t(0), tasks, [&](std::size_t t) {
-      const std::size_t a = first + t * kRaysPerTask, b = std::min(end, a + kRaysPerTask);
-      for (std::size_t i = a; i < b; ++i) rasterise_cone(rays[i], model, grid.spec(), buffers[t]);
-    });
-    for (const auto& buffer : buffers) {  // in ray order: deterministic sums and clamps
-      apply_evidence(grid, buffer, clamp);
-      stats.cell_updates += buffer.size();
-    }
+    const std::size_t n = std::min(rays.size() - first, options.batch_rays);
+    stats.cell_updates += add_cones(grid, rays.data() + first, n, model, scratch);
   }
   stats.evidence_seconds = seconds_since(start);
   return stats;
