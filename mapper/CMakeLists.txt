@@ -5,7 +5,7 @@ file(GLOB EVG_MAPPER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*
 evg_module(mapper
   SOURCES ${EVG_MAPPER_SOURCES}
   PUBLIC evg::core evg::io
-  PRIVATE TBB::tbb nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} NLopt::nlopt)
+  PRIVATE TBB::tbb TBB::tbbmalloc nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} NLopt::nlopt)
 if(TARGET evg_mapper)
   target_include_directories(evg_mapper PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 endif()
@@ -19,8 +19,10 @@ if(TARGET evg_mapper AND EVG_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_
   if(EVG_MAPPER_BENCH)
     find_package(OpenCV REQUIRED COMPONENTS core calib3d imgproc)
     add_executable(bench_mapper ${EVG_MAPPER_BENCH})
+    # The same process allocator as the evgrid command line (apps/CMakeLists.txt).
     target_link_libraries(bench_mapper PRIVATE evg::warnings evg::mapper TBB::tbb
-                          ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} benchmark::benchmark_main)
+                          ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} benchmark::benchmark_main
+                          -Wl,--push-state,--no-as-needed TBB::tbbmalloc_proxy -Wl,--pop-state)
     target_include_directories(bench_mapper PRIVATE ${OCTOMAP_INCLUDE_DIRS})
     target_compile_definitions(bench_mapper PRIVATE EVG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()

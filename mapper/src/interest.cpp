@@ -1,6 +1,7 @@
 #include "evg/mapper/interest.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/scalable_allocator.h>
 
 #include <algorithm>
 #include <cmath>
@@ -44,10 +45,12 @@ double ray_score(const Rig& rig, const std::vector<int>& cameras, int cam, const
 }
 
 // Summed-area table of one channel (and of its square), (w+1) x (h+1).
+// (tbbmalloc keeps these scratch tables for the next view instead of faulting fresh pages in.)
 struct Integral {
+  using Table = std::vector<double, tbb::scalable_allocator<double>>;
   int w = 0;
-  std::vector<double> sum, sq;
-  double box(const std::vector<double>& t, int x0, int y0, int x1, int y1) const {
+  Table sum, sq;
+  double box(const Table& t, int x0, int y0, int x1, int y1) const {
     const auto at = [&](int x, int y) { return t[std::size_t(y) * (w + 1) + x]; };
     return at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0);
   }

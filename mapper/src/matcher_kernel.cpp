@@ -1,6 +1,7 @@
 #include "evg/mapper/matcher_kernel.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/scalable_allocator.h>
 
 #include <algorithm>
 #include <cmath>
@@ -202,7 +203,9 @@ std::vector<PackedSpan> packed_spans(const MatchWindow& window, const PackedImag
 WindowStatsTable window_stats(const PackedImage& image, const MatchWindow& window) {
   const int w = image.width, h = image.height, r = window.radius, nc = image.channels;
   // Per row, prefix sums over x of (sum of squares, value per channel): 4 per entry.
-  std::vector<std::int64_t> prefix(std::size_t(h) * (w + 1) * 4, 0);
+  // (tbbmalloc keeps this 10 MB scratch for the next view instead of faulting fresh pages in.)
+  std::vector<std::int64_t, tbb::scalable_allocator<std::int64_t>> prefix(
+      std::size_t(h) * (w + 1) * 4, 0);
   tbb::parallel_for(0, h, [&](int y) {
     std::int64_t* p = prefix.data() + std::size_t(y) * (w + 1) * 4;
     const std::int16_t* px = image.at(0, y);

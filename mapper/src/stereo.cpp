@@ -37,6 +37,35 @@ void quantise(MatchImage& image) {
   });
 }
 
+// The view ready to match; the window means only where asked (self-calibration reads them,
+// the fast matcher has its own).
+MatchView prepare_view(const StereoRanger& ranger, const std::vector<ImageU8>& raw,
+                       const Pose& T_world_rig, bool with_means) {
+  const Rig& ideal = ranger.rectifier().ideal_rig();
+  if (raw.size() != ideal.size())
+    throw ShapeError("stereo: " + std::to_string(raw.size()) + " images for a rig of " +
+                     std::to_string(ideal.size()) + " cameras");
+  const MatchSetup& setup = ranger.setup();
+  MatchView view;
+  view.cameras = ranger.cameras();
+  const std::size_t n = view.cameras.size();
+  for (int cam : view.cameras) {
+    view.models.push_back(ideal.cameras[cam].model);
+    view.T_world_camera.push_back(ideal.T_world_camera(T_world_rig, cam));
+  }
+  view.images.resize(n);
+  if (with_means) view.means.resize(n);
+  // Cameras side by side (each stage is parallel inside too, so three cameras fill two cores).
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t slot) {
+    const int cam = view.cameras[slot];
+    view.images[slot] =
+        ranger.rectifier().rectify(cam, raw[cam], setup.border_px(), setup.params.colour);
+    quantise(view.images[slot]);
+    if (with_means) view.means[slot] = window_means(view.images[slot], setup.window);
+  });
+  return view;
+}
+
 }  // namespace
 
 void StereoParams::validate(const std::string& where) const {
@@ -66,34 +95,14 @@ StereoRanger::StereoRanger(const Rig& rig, const StereoParams& params)
 }
 
 MatchView StereoRanger::prepare(const std::vector<ImageU8>& raw, const Pose& T_world_rig) const {
-  const Rig& ideal = rectifier_.ideal_rig();
-  if (raw.size() != ideal.size())
-    throw ShapeError("stereo: " + std::to_string(raw.size()) + " images for a rig of " +
-                     std::to_string(ideal.size()) + " cameras");
-  MatchView view;
-  view.cameras = cameras();
-  const std::size_t n = view.cameras.size();
-  for (int cam : view.cameras) {
-    view.models.push_back(ideal.cameras[cam].model);
-    view.T_world_camera.push_back(ideal.T_world_camera(T_world_rig, cam));
-  }
-  view.images.resize(n);
-  view.means.resize(n);
-  // Cameras side by side (each stage is parallel inside too, so three cameras fill two cores).
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t slot) {
-    const int cam = view.cameras[slot];
-    view.images[slot] = rectifier_.rectify(cam, raw[cam], setup_.border_px(), setup_.params.colour);
-    quantise(view.images[slot]);
-    view.means[slot] = window_means(view.images[slot], setup_.window);
-  });
-  return view;
+  return prepare_view(*this, raw, T_world_rig, true);
 }
 
 ViewRanges StereoRanger::range_images(const std::vector<ImageU8>& raw, const Pose& T_world_rig,
                                       const std::string& view_id) const {
   ViewRanges out;
   out.view_id = view_id;
-  out.features = match(prepare(raw, T_world_rig));
+  out.features = match(prepare_view(*this, raw, T_world_rig, false));
   return out;
 }
 

@@ -36,7 +36,8 @@ struct MatchView {
   std::vector<CameraModel> models;   ///< ideal camera per slot
   std::vector<Pose> T_world_camera;  ///< per slot
   std::vector<MatchImage> images;    ///< per slot
-  std::vector<MatchImage> means;     ///< per slot: window mean at each pixel (same layout)
+  std::vector<MatchImage> means;     ///< per slot: window mean at each pixel (same layout);
+                                     ///< empty where the view was prepared for ranging only
 };
 
 /// Everything the cost of one view needs besides the images.
