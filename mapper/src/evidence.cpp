@@ -138,6 +138,7 @@ struct ConeSlicer {
   int ax = 0, bx = 1, cx = 2;
   int slice_lo = 0, slice_hi = -1;
   double reach2 = 0, side = 0;
+  double inv_cell = 1, inv_two_qa = 0;  // reciprocals: the loops multiply
   const EvidenceRay& ray;
   const GridSpec& spec;
 
@@ -150,6 +151,9 @@ struct ConeSlicer {
     const double s = spec.cell_size, reach = lateral_reach(ray, m, s);
     reach2 = reach * reach;
     side = reach / std::abs(d[ax]);  // bound of the tilted cross-section within a slice
+    inv_cell = 1.0 / s;
+    const double qa = 1.0 - d[bx] * d[bx];
+    inv_two_qa = qa < 1e-12 ? 0.0 : 1.0 / (2 * qa);
     const double a0 = o[ax] + ray.t_begin * d[ax], a1 = o[ax] + ray.t_end * d[ax];
     slice_lo = std::max(0, int(std::floor((std::min(a0, a1) - reach - spec.origin[ax]) / s)));
     slice_hi = std::min(spec.dims[ax] - 1,
@@ -158,9 +162,9 @@ struct ConeSlicer {
   // Index interval [lo, hi] of cells along `axis` whose centres offset from the ray origin lie
   // in [x0, x1], clipped to the grid; false if empty.
   bool cells_between(int axis, double x0, double x1, int& lo, int& hi) const {
-    const double s = spec.cell_size, base = spec.origin[axis] - ray.origin_world[axis];
-    lo = std::max(0, int(std::ceil((x0 - base) / s - 0.5)));
-    hi = std::min(spec.dims[axis] - 1, int(std::floor((x1 - base) / s - 0.5)));
+    const double base = spec.origin[axis] - ray.origin_world[axis];
+    lo = std::max(0, int(std::ceil((x0 - base) * inv_cell - 0.5)));
+    hi = std::min(spec.dims[axis] - 1, int(std::floor((x1 - base) * inv_cell - 0.5)));
     return lo <= hi;
   }
   // Rows of slice va (offset of the slice's cell centres from the origin along ax).
@@ -180,7 +184,7 @@ struct ConeSlicer {
     const double disc = qb * qb - 4 * qa * qc;
     if (disc < 0) return false;
     const double root = std::sqrt(disc);
-    return cells_between(bx, (-qb - root) / (2 * qa), (-qb + root) / (2 * qa), lo, hi);
+    return cells_between(bx, (-qb - root) * inv_two_qa, (-qb + root) * inv_two_qa, lo, hi);
   }
 };
 
@@ -280,6 +284,18 @@ void rasterise_cone(const EvidenceRay& ray, const SensorModel& m, const GridSpec
   double sharpest = ray.peaks.front().sigma;
   for (const RangePeak& p : ray.peaks) sharpest = std::min(sharpest, p.sigma);
   const BackboneTable tab = tabulate(ray, m, 0.2 * sharpest);
+  // tab.at() with the division by the step hoisted out of the loop.
+  const double inv_step = 1.0 / tab.step;
+  const int last = int(tab.occupied.size()) - 2;
+  const float* occupied = tab.occupied.data();
+  const float* empty = tab.empty.data();
+  const auto backbone = [&](double t) {
+    const double x = (t - tab.t0) * inv_step;
+    const int i = std::clamp(int(x), 0, last);
+    const double f = std::clamp(x - i, 0.0, 1.0);
+    return BackboneSample{occupied[i] + f * (occupied[i + 1] - occupied[i]),
+                          empty[i] + f * (empty[i + 1] - empty[i])};
+  };
   const int ax = slicer.ax, bx = slicer.bx, cx = slicer.cx;
   const std::size_t stride[3] = {1, std::size_t(spec.dims.x()),
                                  std::size_t(spec.dims.x()) * spec.dims.y()};
@@ -299,7 +315,7 @@ void rasterise_cone(const EvidenceRay& ray, const SensorModel& m, const GridSpec
         if (t < ray.t_begin || t > ray.t_end) continue;
         const double rho2 = va * va + vb * vb + vc * vc - t * t;
         const double rho = rho2 > 0 ? std::sqrt(rho2) : 0.0;
-        emit(out, base + ib * stride[bx], cone_value(ray, m, s, t, rho, tab.at(t)));
+        emit(out, base + ib * stride[bx], cone_value(ray, m, s, t, rho, backbone(t)));
       }
     }
   }
