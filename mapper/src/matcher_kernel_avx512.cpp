@@ -136,33 +136,64 @@ EVG_AVX512 void window_costs_run(const CostTerms& a, const WindowStatsTable& sta
   }
 }
 
-// Eight windows at a time; past the row's end the last window is repeated (its loads stay
-// where the row's own windows read) and its lanes are not stored.
+namespace {
+
+// Lanes 0..3: the sums of acc[0..3]'s sixteen int32 lanes, widened to int64.
+EVG_AVX512 __m512i reduce4(const __m512i* acc) {
+  __m512i w[4], t[2];
+  for (int n = 0; n < 4; ++n)
+    w[n] = _mm512_add_epi64(_mm512_cvtepi32_epi64(_mm512_castsi512_si256(acc[n])),
+                            _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(acc[n], 1)));
+  for (int i = 0; i < 2; ++i)
+    t[i] = _mm512_add_epi64(_mm512_unpacklo_epi64(w[2 * i], w[2 * i + 1]),
+                            _mm512_unpackhi_epi64(w[2 * i], w[2 * i + 1]));
+  const __m512i s = _mm512_add_epi64(_mm512_shuffle_i64x2(t[0], t[1], 0x88),
+                                     _mm512_shuffle_i64x2(t[0], t[1], 0xDD));
+  return _mm512_add_epi64(_mm512_shuffle_i64x2(s, s, 0x08), _mm512_shuffle_i64x2(s, s, 0x0D));
+}
+
+// The dot products of N windows (N = 4 or 8) with the patch, in lanes 0..N-1.
+template <int N>
+EVG_AVX512 __m512i dots_block(const std::int16_t* patch, const PackedSpan* spans, int span_count,
+                              const std::int16_t* const* centre) {
+  __m512i acc[N];
+  for (int n = 0; n < N; ++n) acc[n] = _mm512_setzero_si512();
+  for (int s = 0; s < span_count; ++s) {
+    const std::ptrdiff_t offset = spans[s].offset;
+    const int lanes = wide_lanes(spans[s].values);
+    for (int k = 0; k < lanes; k += kWide) {
+      const __m512i pv = _mm512_loadu_si512(patch + k);
+      for (int n = 0; n < N; ++n)
+        acc[n] = _mm512_dpwssd_epi32(acc[n], pv, _mm512_loadu_si512(centre[n] + offset + k));
+    }
+    patch += lanes;
+  }
+  if constexpr (N == 8) {
+    return reduce8(acc);
+  } else {
+    return reduce4(acc);
+  }
+}
+
+}  // namespace
+
+// Eight windows at a time, four where at most four are left; past the row's end the last
+// window is repeated (its loads stay where the row's own windows read), its lanes not stored.
 EVG_AVX512 void window_costs_row(const std::int16_t* patch, const CostTerms& a,
                                  const PackedImage& image, const PackedSpan* spans, int span_count,
                                  const WindowStatsTable& stats, int x, int y, int count,
                                  float* out) {
   const std::int16_t* first = image.at(x, y);
   const std::size_t base = stats.index(x, y);
-  for (int i = 0; i < count; i += 8) {
+  for (int i = 0; i < count;) {
+    const int left = count - i;
     const std::int16_t* centre[8];
     for (int n = 0; n < 8; ++n) centre[n] = first + std::min(i + n, count - 1) * image.channels;
-    __m512i acc[8];
-    for (int n = 0; n < 8; ++n) acc[n] = _mm512_setzero_si512();
-    const std::int16_t* p = patch;
-    for (int s = 0; s < span_count; ++s) {
-      const std::ptrdiff_t offset = spans[s].offset;
-      const int lanes = wide_lanes(spans[s].values);
-      for (int k = 0; k < lanes; k += kWide) {
-        const __m512i pv = _mm512_loadu_si512(p + k);
-        for (int n = 0; n < 8; ++n)
-          acc[n] = _mm512_dpwssd_epi32(acc[n], pv, _mm512_loadu_si512(centre[n] + offset + k));
-      }
-      p += lanes;
-    }
-    const __mmask8 m = first_lanes(count - i);
-    const __m512d dot = _mm512_cvtepi64_pd(reduce8(acc));
-    _mm256_mask_storeu_ps(out + i, m, costs8(a, stats, base + i, m, dot));
+    const __m512i dots = left <= 4 ? dots_block<4>(patch, spans, span_count, centre)
+                                   : dots_block<8>(patch, spans, span_count, centre);
+    const __mmask8 m = first_lanes(left);
+    _mm256_mask_storeu_ps(out + i, m, costs8(a, stats, base + i, m, _mm512_cvtepi64_pd(dots)));
+    i += left <= 4 ? 4 : 8;
   }
 }
 
