@@ -275,8 +275,11 @@ void rasterise_cone_reference(const EvidenceRay& ray, const SensorModel& m, cons
       }
 }
 
-void rasterise_cone(const EvidenceRay& ray, const SensorModel& m, const GridSpec& spec,
-                    std::vector<CellEvidence>& out) {
+// Also built for x86-64-v2 (SSE4.1 rounding for the floor/ceil of every row and cell range; no
+// FMA, so both builds give the same values bit for bit), chosen at load time.
+__attribute__((target_clones("arch=x86-64-v2", "default"))) void rasterise_cone(
+    const EvidenceRay& ray, const SensorModel& m, const GridSpec& spec,
+    std::vector<CellEvidence>& out) {
   if (ray.empty()) return;
   const double s = spec.cell_size;
   const ConeSlicer slicer(ray, m, spec);
