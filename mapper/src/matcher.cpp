@@ -144,19 +144,28 @@ void cost_strip(const ViewKernel& k, const CostTerms& a, const std::int16_t* pat
   }
 }
 
-// Adds to each hypothesis' cost its best over the fine search, with the offset penalty.
+// Adds to each hypothesis' cost its best over the fine search, with the offset penalty (the
+// offsets as strip index steps and floats once per strip; the same float arithmetic).
 void add_fine_search(const ViewKernel& k, Strip& strip, std::vector<float>& costs) {
+  constexpr int kMaxOffsets = 256;  // fine_radius_px <= 8: at most 197 offsets
+  const int n = int(k.offsets.size());
+  std::ptrdiff_t step[kMaxOffsets];
+  float off_x[kMaxOffsets], off_y[kMaxOffsets];
+  for (int i = 0; i < n; ++i) {
+    step[i] = std::ptrdiff_t(k.offsets[i].y()) * strip.width + k.offsets[i].x();
+    off_x[i] = float(k.offsets[i].x()), off_y[i] = float(k.offsets[i].y());
+  }
   for (std::size_t h = 0; h < costs.size(); ++h) {
     if (!strip.visible[h]) {
       costs[h] = std::numeric_limits<float>::infinity();
       continue;
     }
-    const Eigen::Vector2i& q = strip.centre[h];
+    const float* c = &strip.at(strip.centre[h].x(), strip.centre[h].y());
+    const float fx = strip.frac[h].x(), fy = strip.frac[h].y();
     float best = std::numeric_limits<float>::infinity();
-    for (const Eigen::Vector2i& o : k.offsets) {
-      const float ox = strip.frac[h].x() + float(o.x()), oy = strip.frac[h].y() + float(o.y());
-      best =
-          std::min(best, strip.at(q.x() + o.x(), q.y() + o.y()) + k.penalty * (ox * ox + oy * oy));
+    for (int i = 0; i < n; ++i) {
+      const float ox = fx + off_x[i], oy = fy + off_y[i];
+      best = std::min(best, c[step[i]] + k.penalty * (ox * ox + oy * oy));
     }
     costs[h] += best;
   }
