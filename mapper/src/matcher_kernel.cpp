@@ -105,6 +105,12 @@ __attribute__((target("avx2"))) void window_dot_run_avx2(const std::int16_t* pat
 
 #endif
 
+// std::lround for 0 <= v < 2^15, inline (v - t is exact).
+std::int16_t round_half_up(float v) {
+  const int t = int(v);
+  return std::int16_t(t + (v - float(t) >= 0.5f));
+}
+
 }  // namespace
 
 int patch_lane_width() { return lane_width(); }
@@ -121,7 +127,7 @@ PackedImage pack_image(const MatchImage& image) {
       const float* px = image.at(x, y);
       for (int c = 0; c < image.channels; ++c)
         row[x * image.channels + c] =
-            std::int16_t(std::lround(std::clamp(px[c], 0.0f, 255.0f) * kFixedPerGrey));
+            round_half_up(std::clamp(px[c], 0.0f, 255.0f) * kFixedPerGrey);
     }
   });
   return out;
@@ -266,7 +272,9 @@ void window_costs_row(const std::int16_t* patch, const CostTerms& a, const Packe
                       int y, int count, float* out) {
 #ifdef EVG_HAVE_X86
   // Fused where every lane's sum stays inside int32 (32 vectors of two products of 4080^2).
-  if (cpu_has_avx512vnni() && patch_lanes(spans) <= 32 * patch_lane_width())
+  int vectors = 0;  // of 32 lanes (cheaper than patch_lanes(): this runs once per strip row)
+  for (const PackedSpan& span : spans) vectors += (span.values + 31) / 32;
+  if (cpu_has_avx512vnni() && vectors <= 32)
     return avx512::window_costs_row(patch, a, image, spans.data(), int(spans.size()), stats, x, y,
                                     count, out);
 #endif

@@ -221,3 +221,15 @@ TEST(RangeHypotheses, PixelStepsFarAndVoxelStepsNear) {
 
 }  // namespace
 }  // namespace evg::mapper
+
+namespace evg::mapper {
+namespace {
+
+TEST(TrackCentre, RoundsAsLround) {
+  for (const double v : {0.0, 0.5, -0.5, 1.5, -1.5, 2.5, 0.49999999999999994, -0.49999999999999994,
+                         639.5, 639.4999999, -3.7, 1e6 - 0.5, 123456.5000001})
+    EXPECT_EQ(round_to_int(v), int(std::lround(v))) << v;
+}
+
+}  // namespace
+}  // namespace evg::mapper

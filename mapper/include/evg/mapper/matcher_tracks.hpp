@@ -45,11 +45,18 @@ struct Track {
 /// Integer offsets within the fine-search disc, |o| <= radius, centre first.
 [[nodiscard]] std::vector<Eigen::Vector2i> fine_offsets(int radius);
 
+/// std::lround (halves away from zero) for |v| < 2^31, inline: v - trunc(v) is exact.
+[[nodiscard]] inline int round_to_int(double v) {
+  const int t = int(v);
+  const double rest = v - double(t);
+  return t + (rest >= 0.5) - (rest <= -0.5);
+}
+
 /// Nearest integer pixel, and whether a window around it with the fine search fits in view.
 [[nodiscard]] inline bool track_centre(const Vec2& px, int width, int height, int margin,
                                        Eigen::Vector2i* centre) {
   if (!(px.x() > -1e6 && px.x() < 1e6 && px.y() > -1e6 && px.y() < 1e6)) return false;
-  const int x = int(std::lround(px.x())), y = int(std::lround(px.y()));
+  const int x = round_to_int(px.x()), y = round_to_int(px.y());
   *centre = Eigen::Vector2i(x, y);
   return x >= margin && y >= margin && x < width - margin && y < height - margin;
 }
