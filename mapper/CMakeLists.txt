@@ -19,10 +19,8 @@ if(TARGET evg_mapper AND EVG_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_
   if(EVG_MAPPER_BENCH)
     find_package(OpenCV REQUIRED COMPONENTS core calib3d imgproc)
     add_executable(bench_mapper ${EVG_MAPPER_BENCH})
-    # The same process allocator as the evgrid command line (apps/CMakeLists.txt).
     target_link_libraries(bench_mapper PRIVATE evg::warnings evg::mapper TBB::tbb
-                          ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} benchmark::benchmark_main
-                          -Wl,--push-state,--no-as-needed TBB::tbbmalloc_proxy -Wl,--pop-state)
+                          ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} benchmark::benchmark_main)
     target_include_directories(bench_mapper PRIVATE ${OCTOMAP_INCLUDE_DIRS})
     target_compile_definitions(bench_mapper PRIVATE EVG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
