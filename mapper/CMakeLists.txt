@@ -5,7 +5,7 @@ file(GLOB EVG_MAPPER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*
 evg_module(mapper
   SOURCES ${EVG_MAPPER_SOURCES}
   PUBLIC evg::core evg::io
-  PRIVATE TBB::tbb nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} NLopt::nlopt)
+  PRIVATE TBB::tbb TBB::tbbmalloc nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} NLopt::nlopt)
 if(TARGET evg_mapper)
   target_include_directories(evg_mapper PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 endif()

@@ -1,6 +1,7 @@
 #include "evg/mapper/interest.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/scalable_allocator.h>
 
 #include <algorithm>
 #include <cmath>
@@ -44,10 +45,12 @@ double ray_score(const Rig& rig, const std::vector<int>& cameras, int cam, const
 }
 
 // Summed-area table of one channel (and of its square), (w+1) x (h+1).
+// (tbbmalloc keeps these scratch tables for the next view instead of faulting fresh pages in.)
 struct Integral {
+  using Table = std::vector<double, tbb::scalable_allocator<double>>;
   int w = 0;
-  std::vector<double> sum, sq;
-  double box(const std::vector<double>& t, int x0, int y0, int x1, int y1) const {
+  Table sum, sq;
+  double box(const Table& t, int x0, int y0, int x1, int y1) const {
     const auto at = [&](int x, int y) { return t[std::size_t(y) * (w + 1) + x]; };
     return at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0);
   }
@@ -188,8 +191,9 @@ std::vector<InterestPoint> pick_interest_points(const std::vector<MatchImage>& i
   if (images.size() != sectors.cameras.size())
     throw ShapeError("interest: " + std::to_string(images.size()) + " images for " +
                      std::to_string(sectors.cameras.size()) + " cameras");
-  std::vector<InterestPoint> points;
-  for (std::size_t slot = 0; slot < images.size(); ++slot) {
+  // Cameras side by side; each camera's maxima in raster order, then one sort (a total order).
+  std::vector<std::vector<InterestPoint>> per_slot(images.size());
+  tbb::parallel_for(std::size_t(0), images.size(), [&](std::size_t slot) {
     const ImageF var = colour_variance(images[slot], params.variance_radius_px);
     const auto& owner = sectors.owner[slot];
     const int cam = sectors.cameras[slot];
@@ -197,8 +201,10 @@ std::vector<InterestPoint> pick_interest_points(const std::vector<MatchImage>& i
       for (int x = margin_px; x < var.width - margin_px; ++x)
         if (owner.at(x, y) == cam && var.at(x, y) >= params.min_variance &&
             is_local_max(var, x, y, params.nms_radius_px))
-          points.push_back({int(slot), x, y, var.at(x, y)});
-  }
+          per_slot[slot].push_back({int(slot), x, y, var.at(x, y)});
+  });
+  std::vector<InterestPoint> points;
+  for (const auto& p : per_slot) points.insert(points.end(), p.begin(), p.end());
   std::sort(points.begin(), points.end(), stronger);
   if (params.spread_cell_px > 0) points = round_robin_over_cells(points, params.spread_cell_px);
   if (points.size() > std::size_t(params.max_features)) points.resize(params.max_features);
