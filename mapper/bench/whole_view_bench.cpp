@@ -94,4 +94,30 @@ BENCHMARK(BM_WholeViewEvidence)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The map's evidence per view as `evgrid map` adds it by default: eight copies of the ranged
+// view through build_map_from_ranges into fresh full-size grids, one pass or two (the
+// consistency pass: rays kept, checked against the first grid, added again, contested cells).
+// Seconds per view; add BM_RangeWholeView10k's stereo for the whole view.
+void BM_MapEvidencePerView(benchmark::State& state) {
+  const WholeView& w = WholeView::get();
+  const std::vector<ViewRanges> views(8, w.ranged);
+  MapOptions options;
+  options.consistency_pass = state.range(0) != 0;
+  MapStats stats;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        build_map_from_ranges(w.spec, w.rig, views, w.model, options, {}, &stats).data());
+  state.counters["s/view"] =
+      benchmark::Counter(double(state.iterations() * views.size()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["dropped+unconfirmed+truncated"] =
+      double(stats.rays_dropped + stats.rays_unconfirmed + stats.rays_truncated);
+}
+BENCHMARK(BM_MapEvidencePerView)
+    ->ArgName("consistency")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 }  // namespace
