@@ -94,13 +94,13 @@ BENCHMARK(BM_WholeViewEvidence)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The map's evidence per view as `evgrid map` adds it by default: eight copies of the ranged
+// The map's evidence per view as `evgrid map` adds it by default: 32 copies of the ranged
 // view through build_map_from_ranges into fresh full-size grids, one pass or two (the
 // consistency pass: rays kept, checked against the first grid, added again, contested cells).
 // Seconds per view; add BM_RangeWholeView10k's stereo for the whole view.
 void BM_MapEvidencePerView(benchmark::State& state) {
   const WholeView& w = WholeView::get();
-  const std::vector<ViewRanges> views(8, w.ranged);
+  const std::vector<ViewRanges> views(32, w.ranged);  // the grids' set-up spread over 32
   MapOptions options;
   options.consistency_pass = state.range(0) != 0;
   MapStats stats;

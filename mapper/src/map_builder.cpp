@@ -122,10 +122,11 @@ DenseGrid<float> build_grid(const GridSpec& spec, std::size_t views, const Senso
   std::vector<std::vector<EvidenceRay>> kept(two_pass ? views : 0);
   for (std::size_t v = 0; v < views; ++v) {
     const auto start = std::chrono::steady_clock::now();
+    const double ranging_before = total.ranging_seconds;
     std::vector<EvidenceRay> rays = rays_of(grid, v);
     MapStats view_stats = add_rays(grid, first_support, rays, model, options);
-    view_stats.views = 1;
-    view_stats.evidence_seconds = seconds_since(start);
+    view_stats.views = 1;  // rays_of's stereo, if any, is ranging time
+    view_stats.evidence_seconds = seconds_since(start) - (total.ranging_seconds - ranging_before);
     total += view_stats;
     if (two_pass) kept[v] = std::move(rays);
     if (progress) progress(two_pass ? "first pass" : "map views", v + 1, views);
