@@ -88,21 +88,27 @@ TEST(EvidenceCone, FastMatchesReferenceOnRandomRays) {
     std::vector<double> p(40, 0.0);
     p[10 + trial % 20] = 0.7;
     p[30] = 0.3;
-    const EvidenceRay ray = make_evidence_ray(f, p, RayGeometry{554.0, 0.12}, m);
+    EvidenceRay ray = make_evidence_ray(f, p, RayGeometry{554.0, 0.12}, m);
     ASSERT_FALSE(ray.empty());
-    std::vector<CellEvidence> fast, ref;
-    rasterise_cone(ray, m, spec, fast);
-    rasterise_cone_reference(ray, m, spec, ref);
-    const auto a = as_map(fast), b = as_map(ref);
-    ASSERT_GT(b.size(), 50u);
-    for (const auto& [cell, v] : b) {
-      const auto it = a.find(cell);
-      const float got = it == a.end() ? 0.0f : it->second;
-      EXPECT_NEAR(got, v, 1e-2 * m.occupied_weight) << "trial " << trial << " cell " << cell;
+    // As made, then with its empty evidence stopped (as the consistency pass does): at the
+    // start (no empty evidence), a third of the way, just before the first peak.
+    for (const double cut : {2.0, 0.0, 0.33, 0.9}) {
+      if (cut <= 1.0) ray.empty_end = ray.t_begin + cut * (ray.peaks.front().range - ray.t_begin);
+      std::vector<CellEvidence> fast, ref;
+      rasterise_cone(ray, m, spec, fast);
+      rasterise_cone_reference(ray, m, spec, ref);
+      const auto a = as_map(fast), b = as_map(ref);
+      if (cut > 1.0) ASSERT_GT(b.size(), 50u);
+      for (const auto& [cell, v] : b) {
+        const auto it = a.find(cell);
+        const float got = it == a.end() ? 0.0f : it->second;
+        EXPECT_NEAR(got, v, 1e-2 * m.occupied_weight)
+            << "trial " << trial << " cut " << cut << " cell " << cell;
+      }
+      for (const auto& [cell, v] : a)
+        EXPECT_TRUE(b.count(cell) || std::abs(v) < 1e-2 * m.occupied_weight)
+            << "trial " << trial << " cut " << cut << " cell " << cell << " value " << v;
     }
-    for (const auto& [cell, v] : a)
-      EXPECT_TRUE(b.count(cell) || std::abs(v) < 1e-2 * m.occupied_weight)
-          << "trial " << trial << " cell " << cell << " value " << v;
   }
 }
 
