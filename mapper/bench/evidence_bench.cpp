@@ -1,6 +1,6 @@
 // Evidence back end: cones per second (fast kernel vs the plain reference, side by side) and
-// one whole view of 10,000 rays through add_view_evidence on a full 512 x 512 x 128 grid, and
-// whole maps of four such views with and without the consistency pass.
+// one whole view of 10,000 rays through add_view_evidence on a full 512 x 512 x 128 grid
+// (whole maps per view, one pass or two: whole_view_bench.cpp).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -88,28 +88,6 @@ void BM_AddViewEvidence(benchmark::State& state) {
 }
 BENCHMARK(BM_AddViewEvidence)
     ->ArgName("prior_probe")
-    ->Arg(0)
-    ->Arg(1)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-
-// What `evgrid map` does per view: four views of 10,000 rays into fresh full-size grids, one
-// pass or two (the consistency pass: rays kept, checked against the first grid, added again).
-void BM_MapFourViews(benchmark::State& state) {
-  const SensorModel m;
-  std::vector<ViewRanges> views;
-  for (unsigned v = 0; v < 4; ++v) views.push_back(synthetic_view(10 + v, 10000));
-  const Rig rig = make_equilateral_rig(EquilateralRigParams());
-  MapOptions o;
-  o.consistency_pass = state.range(0) != 0;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(build_map_from_ranges(full_grid(), rig, views, m, o).data());
-  state.counters["s/view"] =
-      benchmark::Counter(double(state.iterations() * views.size()),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-BENCHMARK(BM_MapFourViews)
-    ->ArgName("consistency")
     ->Arg(0)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond)

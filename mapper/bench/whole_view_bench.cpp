@@ -46,8 +46,8 @@ void set_counters(benchmark::State& state, const MapStats& last, std::size_t fea
       benchmark::Counter(double(last.rays_added * state.iterations()), benchmark::Counter::kIsRate);
 }
 
-// The figure: raw images to evidence in the grid, both cores, wall time.
-void BM_WholeViewStereoAndEvidence(benchmark::State& state) {
+// Raw images to evidence in the grid, on as many threads as TBB is allowed.
+void run_whole_view(benchmark::State& state) {
   const WholeView& w = WholeView::get();
   evg::DenseGrid<float> grid(w.spec, 0.0f);
   MapStats last;
@@ -59,20 +59,14 @@ void BM_WholeViewStereoAndEvidence(benchmark::State& state) {
   }
   set_counters(state, last, features);
 }
+
+// The figure: both cores, wall time.
+void BM_WholeViewStereoAndEvidence(benchmark::State& state) { run_whole_view(state); }
 BENCHMARK(BM_WholeViewStereoAndEvidence)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_WholeViewStereoAndEvidenceOneThread(benchmark::State& state) {
-  const WholeView& w = WholeView::get();
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-  evg::DenseGrid<float> grid(w.spec, 0.0f);
-  MapStats last;
-  std::size_t features = 0;
-  for (auto _ : state) {
-    const ViewRanges view = w.ranger->range_images(w.shot.images, evg::Pose::Identity(), "v");
-    last = add_view_evidence(grid, view, w.rig, w.model, MapOptions{});
-    features = view.features.size();
-  }
-  set_counters(state, last, features);
+  run_whole_view(state);
 }
 BENCHMARK(BM_WholeViewStereoAndEvidenceOneThread)->Unit(benchmark::kMillisecond);
 
