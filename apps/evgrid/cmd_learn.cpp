@@ -45,16 +45,10 @@ std::vector<std::string> split(const std::string& list) {
 std::vector<mapper::ViewRanges> ranges_from_stereo_file(const io::Dataset& ds,
                                                         const std::vector<std::size_t>& views,
                                                         const std::string& path) {
+  std::vector<std::string> ids;
+  for (std::size_t v : views) ids.push_back(ds.views[v].id);
   mapper::RangesFile file = mapper::read_ranges(path);
-  std::vector<mapper::ViewRanges> out;
-  for (std::size_t v : views) {
-    const std::string& id = ds.views[v].id;
-    auto it = std::find_if(file.views.begin(), file.views.end(),
-                           [&](const mapper::ViewRanges& r) { return r.view_id == id; });
-    if (it == file.views.end())
-      throw InputError(path, 0, "--stereo-ranges", "holds no ranges of view '" + id + "'");
-    out.push_back(std::move(*it));
-  }
+  std::vector<mapper::ViewRanges> out = mapper::take_views(file, ids, path, "--stereo-ranges");
   std::fprintf(stderr, "ranges of %zu views from %s\n", out.size(), path.c_str());
   return out;
 }

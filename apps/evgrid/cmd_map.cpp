@@ -41,7 +41,7 @@ void print_summary(const DenseGrid<float>& grid, const mapper::MapStats& stats) 
   }
   std::printf("views %zu, rays added %zu, skipped %zu, cell updates %zu\n", stats.views,
               stats.rays_added, stats.rays_skipped, stats.cell_updates);
-  if (stats.rays_dropped + stats.rays_truncated > 0)
+  if (stats.rays_dropped + stats.rays_unconfirmed + stats.rays_truncated > 0)
     std::printf("consistency pass: %zu rays dropped, %zu unconfirmed, %zu truncated\n",
                 stats.rays_dropped, stats.rays_unconfirmed, stats.rays_truncated);
   if (stats.cells_contested > 0)
@@ -55,30 +55,17 @@ void print_summary(const DenseGrid<float>& grid, const mapper::MapStats& stats) 
               th.occupied, empty, th.empty, grid.size() - occupied - empty, grid.size());
 }
 
-// The ranged views of a ranges file that `views` (data set indices) names, in that order.
-std::vector<mapper::ViewRanges> select_ranged_views(const io::Dataset& dataset,
-                                                    const std::vector<std::size_t>& views,
-                                                    const std::string& path) {
-  mapper::RangesFile file = mapper::read_ranges(path);
-  std::vector<mapper::ViewRanges> out;
-  for (std::size_t v : views) {
-    const std::string& id = dataset.views[v].id;
-    auto it = std::find_if(file.views.begin(), file.views.end(),
-                           [&](const mapper::ViewRanges& r) { return r.view_id == id; });
-    if (it == file.views.end())
-      throw InputError(path, 0, "--ranges", "holds no ranges of view '" + id + "'");
-    out.push_back(std::move(*it));
-  }
-  return out;
-}
-
 mapper::MapStats map_from_ranges(const MapArgs& a, const io::Dataset& dataset,
                                  const std::vector<std::size_t>& views,
                                  const mapper::SensorModel& model,
                                  const mapper::MapOptions& options) {
   if (!a.peer_out.empty())
     throw InputError("", 0, "--peer-octomap", "cannot be combined with --ranges");
-  const std::vector<mapper::ViewRanges> ranged = select_ranged_views(dataset, views, a.ranges);
+  std::vector<std::string> ids;
+  for (std::size_t v : views) ids.push_back(dataset.views[v].id);
+  mapper::RangesFile file = mapper::read_ranges(a.ranges);
+  const std::vector<mapper::ViewRanges> ranged =
+      mapper::take_views(file, ids, a.ranges, "--ranges");
   mapper::MapStats stats;
   const DenseGrid<float> grid = mapper::build_map_from_ranges(
       dataset.grid, dataset.rig, ranged, model, options, progress_printer(), &stats);

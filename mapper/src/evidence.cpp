@@ -328,14 +328,13 @@ __attribute__((target_clones("arch=x86-64-v2", "default"))) void rasterise_cone(
 void apply_evidence(DenseGrid<float>& grid, const std::vector<CellEvidence>& evidence, float clamp,
                     DenseGrid<std::uint8_t>* support) {
   float* cells = grid.data();
-  for (const CellEvidence& e : evidence)
-    cells[e.cell] = std::clamp(cells[e.cell] + e.log_odds, -clamp, clamp);
-  if (!support) return;
-  std::uint8_t* steps = support->data();
+  std::uint8_t* steps = support ? support->data() : nullptr;
   for (const CellEvidence& e : evidence) {
-    if (!(e.log_odds > 0)) continue;
-    const long add = std::lround(double(e.log_odds) * kSupportSteps);
-    steps[e.cell] = std::uint8_t(std::min<long>(255, steps[e.cell] + add));
+    cells[e.cell] = std::clamp(cells[e.cell] + e.log_odds, -clamp, clamp);
+    if (steps && e.log_odds > 0) {
+      const long add = std::lround(double(e.log_odds) * kSupportSteps);
+      steps[e.cell] = std::uint8_t(std::min<long>(255, steps[e.cell] + add));
+    }
   }
 }
 

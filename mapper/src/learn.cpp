@@ -33,17 +33,6 @@ double unknown_fraction(const DenseGrid<float>& grid, const Thresholds& t) {
   return c.first ? double(c.second) / double(c.first) : 1.0;
 }
 
-/// The map of the learning views, built as `evgrid map` builds it (both passes, contested
-/// cells).
-const DenseGrid<float>& map_into(std::optional<DenseGrid<float>>& grid, const LearnData& data,
-                                 const SensorModel& model, const LearnOptions& options) {
-  MapOptions map_options;
-  map_options.prior_probe = options.prior_probe;
-  grid.reset();  // frees the previous map before the next is built
-  grid = build_map_from_ranges(data.spec, data.rig, data.ranges, model, map_options);
-  return *grid;
-}
-
 }  // namespace
 
 std::vector<LearnedParameter> default_learned_parameters() {
@@ -92,12 +81,12 @@ void LearnOptions::validate() const {
 }
 
 Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
-                             const LearnOptions& options,
-                             std::optional<DenseGrid<float>>* workspace) {
+                             const LearnOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  std::optional<DenseGrid<float>> own;
-  std::optional<DenseGrid<float>>& slot = workspace ? *workspace : own;
-  const DenseGrid<float>& grid = map_into(slot, data, model, options);
+  MapOptions map_options;  // the map as `evgrid map` builds it: both passes, contested cells
+  map_options.prior_probe = options.prior_probe;
+  const DenseGrid<float> grid =
+      build_map_from_ranges(data.spec, data.rig, data.ranges, model, map_options);
   const auto mapped = std::chrono::steady_clock::now();
   ColourOptions lean;
   lean.pixel_stride = options.pixel_stride;

@@ -62,7 +62,6 @@ struct Loop {
   bool replaying = true;
   LearnResult result;
   std::exception_ptr error;
-  std::optional<DenseGrid<float>> workspace;  // the map grid, reused across evaluations
 
   double evaluate(const std::vector<double>& unit) {
     std::vector<double> values(unit.size());
@@ -78,8 +77,8 @@ struct Loop {
     } else {
       replaying = false;  // the optimiser left the recorded path: evaluate from here on
       e.values = values;
-      e.criterion = evaluate_criterion(data, with_values(start, options.parameters, values),
-                                       options, &workspace);
+      e.criterion =
+          evaluate_criterion(data, with_values(start, options.parameters, values), options);
     }
     result.history.push_back(e);
     if (resumed) ++result.resumed;
@@ -99,7 +98,7 @@ LearnResult learn_sensor_model(const LearnData& data, const SensorModel& start,
                                bool resume, const LearnObserver& observer) {
   options.validate();
   start.validate("start model");
-  Loop loop{data, start, options, checkpoint_path, observer, {}, 0, true, {}, nullptr, {}};
+  Loop loop{data, start, options, checkpoint_path, observer, {}, 0, true, {}, nullptr};
   if (resume && !checkpoint_path.empty())
     loop.replay = read_learn_checkpoint(checkpoint_path, options.parameters);
   const std::size_t n = options.parameters.size();

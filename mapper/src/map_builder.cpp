@@ -88,7 +88,8 @@ MapStats add_rays(DenseGrid<float>& grid, DenseGrid<std::uint8_t>* support,
   return stats;
 }
 
-// The first pass's rays of one view, checked against its grid; counts what the check did.
+// The first pass's rays of one view, checked against its grid; counts into `stats` what the
+// check did.
 std::vector<EvidenceRay> consistent_rays(const DenseGrid<float>& first_pass,
                                          std::vector<EvidenceRay> rays, const SensorModel& model,
                                          MapStats& stats) {
@@ -133,20 +134,15 @@ DenseGrid<float> build_grid(const GridSpec& spec, std::size_t views, const Senso
   }
   if (two_pass) {
     DenseGrid<float> second(spec, 0.0f);
-    MapStats checked;
     for (std::size_t v = 0; v < views; ++v) {
       const auto start = std::chrono::steady_clock::now();
-      const std::vector<EvidenceRay> rays =
-          consistent_rays(grid, std::move(kept[v]), model, checked);
+      const std::vector<EvidenceRay> rays = consistent_rays(grid, std::move(kept[v]), model, total);
       const MapStats view_stats =
           add_rays(second, support ? &*support : nullptr, rays, model, options);
       total.evidence_seconds += seconds_since(start);
       total.cell_updates += view_stats.cell_updates;
       if (progress) progress("consistency pass", v + 1, views);
     }
-    total.rays_dropped = checked.rays_dropped;
-    total.rays_truncated = checked.rays_truncated;
-    total.rays_unconfirmed = checked.rays_unconfirmed;
     grid = std::move(second);
   }
   if (support)

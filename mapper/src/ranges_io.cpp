@@ -185,4 +185,17 @@ RangesFile read_ranges(const std::string& path) {
   return file;
 }
 
+std::vector<ViewRanges> take_views(RangesFile& file, const std::vector<std::string>& ids,
+                                   const std::string& path, const std::string& key) {
+  std::vector<ViewRanges> out;
+  for (const std::string& id : ids) {
+    auto it = std::find_if(file.views.begin(), file.views.end(),
+                           [&](const ViewRanges& r) { return r.view_id == id; });
+    if (it == file.views.end())
+      throw InputError(path, 0, key, "holds no ranges of view '" + id + "'");
+    out.push_back(std::move(*it));
+  }
+  return out;
+}
+
 }  // namespace evg::mapper

@@ -126,6 +126,28 @@ TEST(RangesIo, KeepsTheRigTheRangesWereMadeWith) {
   EXPECT_TRUE(out.rig->cameras[2].T_rig_camera.isApprox(in.rig->cameras[2].T_rig_camera, 1e-12));
 }
 
+TEST(RangesIo, TakeViewsKeepsTheAskedOrderAndNamesAMissingView) {
+  RangesFile file;
+  for (const char* id : {"v000", "v001", "v002"}) {
+    ViewRanges v;
+    v.view_id = id;
+    v.features.resize(std::string(id) == "v001" ? 2 : 1);
+    file.views.push_back(v);
+  }
+  const auto taken = take_views(file, {"v002", "v001"}, "r.evr", "--ranges");
+  ASSERT_EQ(taken.size(), 2u);
+  EXPECT_EQ(taken[0].view_id, "v002");
+  EXPECT_EQ(taken[1].features.size(), 2u);
+  try {
+    (void)take_views(file, {"v000", "v009"}, "r.evr", "--ranges");
+    FAIL() << "a missing view must throw";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("r.evr"), std::string::npos) << what;
+    EXPECT_NE(what.find("v009"), std::string::npos) << what;
+  }
+}
+
 TEST(RangedFeature, BestRangeIsRefinedToTheParabolaVertex) {
   RangedFeature f;
   f.ranges = {1.0f, 1.1f, 1.2f, 1.3f};

@@ -6,7 +6,6 @@
 // unknown and for rays that meet no cell. NLopt (derivative-free, bounded) proposes the models;
 // every evaluation is checkpointed so a stopped run resumes where it was.
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,11 +66,9 @@ struct Criterion {
   double colour_seconds = 0;    ///< of which colouring both grids [s]
 };
 
-/// Maps and colours one model (the unit learning repeats). With `workspace`, the grid is built
-/// in it and kept there for the next evaluation (same result, no new 128 MiB allocation).
+/// Maps and colours one model (the unit learning repeats).
 [[nodiscard]] Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
-                                           const LearnOptions& options,
-                                           std::optional<DenseGrid<float>>* workspace = nullptr);
+                                           const LearnOptions& options);
 
 /// One evaluated point, as the checkpoint stores it.
 struct LearnEvaluation {

@@ -31,6 +31,12 @@ void write_ranges(const std::string& path, const RangesFile& ranges);
 /// version, truncation or inconsistent counts.
 [[nodiscard]] RangesFile read_ranges(const std::string& path);
 
+/// Takes the views with the given ids out of `file`, in that order. Throws evg::InputError
+/// naming `path` and `key` for an id the file holds no ranges of.
+[[nodiscard]] std::vector<ViewRanges> take_views(RangesFile& file,
+                                                 const std::vector<std::string>& ids,
+                                                 const std::string& path, const std::string& key);
+
 /// The stored value a range becomes (what read_ranges() will return for it).
 [[nodiscard]] float quantise_range(float range_m, double max_range_m);
 /// The stored value a cost becomes (bfloat16, round to nearest even).
