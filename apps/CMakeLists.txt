@@ -1,10 +1,9 @@
-# The one `evgrid` command line. Each subcommand is a cmd_*.cpp that registers itself.
-file(GLOB EVG_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/evgrid/cmd_*.cpp)
-add_executable(evgrid evgrid/main.cpp evgrid/command.cpp evgrid/terminal.cpp ${EVG_COMMAND_SOURCES})
-target_link_libraries(evgrid PRIVATE evg::warnings evg::core evg::io CLI11::CLI11)
-foreach(lib sim mapper metrics)
-  if(TARGET evg::${lib})
-    target_link_libraries(evgrid PRIVATE evg::${lib})
-  endif()
-endforeach()
+# The one `evgrid` command line: one cmd_*.cpp per subcommand, each registering itself.
+add_executable(evgrid
+  evgrid/main.cpp evgrid/command.cpp evgrid/terminal.cpp
+  evgrid/cmd_simulate.cpp evgrid/cmd_calibrate.cpp evgrid/cmd_stereo.cpp evgrid/cmd_map.cpp
+  evgrid/cmd_score.cpp evgrid/cmd_render.cpp evgrid/cmd_learn.cpp evgrid/cmd_export.cpp)
+target_link_libraries(evgrid PRIVATE evg::warnings evg::core evg::io evg::sim evg::stereo
+                      evg::calibrate evg::evidence evg::map evg::colour evg::views evg::export
+                      evg::learn evg::metrics CLI11::CLI11)
 set_target_properties(evgrid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

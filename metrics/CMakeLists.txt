@@ -1,13 +1,14 @@
-# evg::metrics: scores of grids and ranges against the truth.
-file(GLOB EVG_METRICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# evg::metrics: scores of grids and ranges against the truth. Depends on core and io only.
 evg_module(metrics
-  SOURCES ${EVG_METRICS_SOURCES}
-  PUBLIC evg::core evg::io evg::mapper
+  SOURCES src/baseline.cpp src/cell_counts.cpp src/distance_histogram.cpp
+          src/distance_transform.cpp src/grid_score.cpp src/range_score.cpp
+          src/range_score_json.cpp src/score_inputs.cpp src/score_json.cpp src/score_pictures.cpp
+          src/score_report.cpp
+  PUBLIC evg::core evg::io
   PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
-if(TARGET evg_metrics AND EVG_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench)
-  file(GLOB EVG_METRICS_BENCH CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
-  if(EVG_METRICS_BENCH)
-    add_executable(bench_metrics ${EVG_METRICS_BENCH})
-    target_link_libraries(bench_metrics PRIVATE evg::warnings evg::metrics TBB::tbb benchmark::benchmark_main)
-  endif()
+if(EVG_BUILD_BENCHMARKS)
+  add_executable(bench_metrics bench/score_bench.cpp)
+  target_link_libraries(bench_metrics PRIVATE evg::warnings evg::metrics TBB::tbb
+                        benchmark::benchmark_main)
+  set_target_properties(bench_metrics PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()

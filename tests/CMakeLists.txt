@@ -10,14 +10,14 @@ function(evg_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-# evg_tests_per_file(PREFIX LIBS...): one test executable per *_test.cpp of the calling folder,
-# so one unit's breakage does not hide the others. EVG_TESTS_ADDED lists them for the caller.
+# evg_tests_per_file(PREFIX FILES a_test.cpp ... LIBS ...): one test executable per listed
+# *_test.cpp, so one unit's breakage does not hide the others. EVG_TESTS_ADDED lists them.
 function(evg_tests_per_file prefix)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  cmake_parse_arguments(T "" "" "FILES;LIBS" ${ARGN})
   set(added)
-  foreach(src ${sources})
+  foreach(src ${T_FILES})
     get_filename_component(name ${src} NAME_WE)
-    evg_test(${prefix}_${name} SOURCES ${src} LIBS ${ARGN} evg::test_support)
+    evg_test(${prefix}_${name} SOURCES ${src} LIBS ${T_LIBS} evg::test_support)
     list(APPEND added ${prefix}_${name})
   endforeach()
   set(EVG_TESTS_ADDED ${added} PARENT_SCOPE)
@@ -26,7 +26,5 @@ endfunction()
 # Analytic scenes and helpers shared by the test suites.
 add_subdirectory(support)
 foreach(dir core sim mapper metrics apps)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

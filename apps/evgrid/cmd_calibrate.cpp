@@ -6,7 +6,7 @@
 
 #include "command.hpp"
 #include "evg/io/calibration_io.hpp"
-#include "evg/mapper/self_calibration.hpp"
+#include "evg/calibrate/self_calibration.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {

@@ -7,7 +7,7 @@
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
-#include "evg/mapper/export.hpp"
+#include "evg/export/export.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {

@@ -10,9 +10,9 @@
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
-#include "evg/mapper/learn.hpp"
-#include "evg/mapper/ranges_io.hpp"
-#include "evg/mapper/stereo.hpp"
+#include "evg/learn/learn.hpp"
+#include "evg/io/ranges_io.hpp"
+#include "evg/stereo/stereo.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
@@ -42,24 +42,24 @@ std::vector<std::string> split(const std::string& list) {
 }
 
 /// The learning views' ranges out of an `evgrid stereo` file, in learning order.
-std::vector<mapper::ViewRanges> ranges_from_stereo_file(const io::Dataset& ds,
+std::vector<evg::ViewRanges> ranges_from_stereo_file(const io::Dataset& ds,
                                                         const std::vector<std::size_t>& views,
                                                         const std::string& path) {
   std::vector<std::string> ids;
   for (std::size_t v : views) ids.push_back(ds.views[v].id);
-  mapper::RangesFile file = mapper::read_ranges(path);
-  std::vector<mapper::ViewRanges> out = mapper::take_views(file, ids, path, "--stereo-ranges");
+  io::RangesFile file = io::read_ranges(path);
+  std::vector<evg::ViewRanges> out = io::take_views(file, ids, path, "--stereo-ranges");
   std::fprintf(stderr, "ranges of %zu views from %s\n", out.size(), path.c_str());
   return out;
 }
 
 /// Stereo ranges of the learning views: read from the cache when resuming, else computed
 /// and cached (they do not depend on the sensor model).
-std::vector<mapper::ViewRanges> learning_ranges(const io::Dataset& ds,
+std::vector<evg::ViewRanges> learning_ranges(const io::Dataset& ds,
                                                 const std::vector<std::size_t>& views,
                                                 const std::string& cache, bool resume) {
   if (resume && std::filesystem::exists(cache)) {
-    mapper::RangesFile f = mapper::read_ranges(cache);
+    io::RangesFile f = io::read_ranges(cache);
     bool same = f.views.size() == views.size();
     for (std::size_t i = 0; same && i < views.size(); ++i)
       same = f.views[i].view_id == ds.views[views[i]].id;
@@ -71,14 +71,14 @@ std::vector<mapper::ViewRanges> learning_ranges(const io::Dataset& ds,
   }
   const mapper::StereoRanger ranger(ds.rig, mapper::StereoParams{});
   const ProgressFn progress = progress_printer();
-  mapper::RangesFile f;
+  io::RangesFile f;
   f.dataset = ds.root;
   for (std::size_t i = 0; i < views.size(); ++i) {
     f.views.push_back(ranger.range_view(ds, views[i]));
     progress("stereo", i + 1, views.size());
   }
-  mapper::write_ranges(cache, f);
-  return mapper::read_ranges(cache).views;  // the quantised ranges, as a resume will see them
+  io::write_ranges(cache, f);
+  return io::read_ranges(cache).views;  // the quantised ranges, as a resume will see them
 }
 
 mapper::LearnOptions learn_options(const LearnArgs& a) {

@@ -9,18 +9,17 @@
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
-#include "evg/mapper/map_builder.hpp"
-#include "evg/mapper/map_builder_peer.hpp"
-#include "evg/mapper/ranges_io.hpp"
-#include "evg/mapper/sensor_model.hpp"
-#include "evg/mapper/stereo.hpp"
+#include "evg/map/map_builder.hpp"
+#include "evg/io/ranges_io.hpp"
+#include "evg/evidence/sensor_model.hpp"
+#include "evg/stereo/stereo.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
 namespace {
 
 struct MapArgs {
-  std::string dataset_dir, out, model_path, views, save_model, peer_out, ranges, calibration;
+  std::string dataset_dir, out, model_path, views, save_model, ranges, calibration;
   std::string prior_probe = "off";
   std::string consistency = "on";
 };
@@ -59,13 +58,11 @@ mapper::MapStats map_from_ranges(const MapArgs& a, const io::Dataset& dataset,
                                  const std::vector<std::size_t>& views,
                                  const mapper::SensorModel& model,
                                  const mapper::MapOptions& options) {
-  if (!a.peer_out.empty())
-    throw InputError("", 0, "--peer-octomap", "cannot be combined with --ranges");
   std::vector<std::string> ids;
   for (std::size_t v : views) ids.push_back(dataset.views[v].id);
-  mapper::RangesFile file = mapper::read_ranges(a.ranges);
-  const std::vector<mapper::ViewRanges> ranged =
-      mapper::take_views(file, ids, a.ranges, "--ranges");
+  io::RangesFile file = io::read_ranges(a.ranges);
+  const std::vector<evg::ViewRanges> ranged =
+      io::take_views(file, ids, a.ranges, "--ranges");
   mapper::MapStats stats;
   const DenseGrid<float> grid = mapper::build_map_from_ranges(
       dataset.grid, dataset.rig, ranged, model, options, progress_printer(), &stats);
@@ -94,28 +91,11 @@ void run_map(const MapArgs& a) {
     std::printf("wrote %s\n", a.out.c_str());
     return;
   }
-  std::vector<mapper::PeerCloud> peer;  // the OctoMap peer gets the same best-range points
-  if (!a.peer_out.empty()) {
-    auto stereo = std::make_shared<mapper::StereoRanger>(dataset.rig, options.stereo);
-    options.ranger = [stereo, &peer, &model](const io::Dataset& d, std::size_t v) {
-      mapper::ViewRanges r = stereo->range_view(d, v);
-      for (auto& c : mapper::peer_clouds(r, model.max_range_m)) peer.push_back(std::move(c));
-      return r;
-    };
-  }
   mapper::MapStats stats;
   const DenseGrid<float> grid =
-      mapper::build_map(dataset, views, model, options, progress_printer(), &stats);
+      mapper::build_map(dataset, views, mapper::stereo_view_ranger(dataset.rig, {}), model,
+                        options, progress_printer(), &stats);
   io::write_grid(a.out, grid);
-  if (!a.peer_out.empty()) {
-    const mapper::PeerMap pm = mapper::octomap_peer_map(dataset.grid, peer, model.max_range_m);
-    io::write_grid(a.peer_out, pm.grid);
-    std::printf(
-        "OctoMap peer: %zu points inserted in %.2f s (%.0f points/s); evidence %.2f s; "
-        "wrote %s\n",
-        pm.points, pm.insert_seconds, pm.points / std::max(pm.insert_seconds, 1e-9),
-        stats.evidence_seconds, a.peer_out.c_str());
-  }
   if (!a.save_model.empty()) mapper::save_sensor_model(a.save_model, model);
   print_summary(grid, stats);
   std::printf("wrote %s\n", a.out.c_str());
@@ -142,9 +122,6 @@ const RegisterCommand kMap{
                       "map the ranges an `evgrid stereo` run wrote (.evr) instead of running "
                       "stereo; it must hold every view mapped");
        sub.add_option("--save-model", a->save_model, "also write the sensor model used (JSON)");
-       sub.add_option("--peer-octomap", a->peer_out,
-                      "also insert the best range of each feature into an OctoMap OcTree at the "
-                      "grid's resolution and write it as a log-odds grid here (.evg)");
        sub.callback([a] { run_map(*a); });
      }}};
 

@@ -9,10 +9,10 @@
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/io/image_io.hpp"
-#include "evg/mapper/colour.hpp"
-#include "evg/mapper/map_builder.hpp"
-#include "evg/mapper/panorama.hpp"
-#include "evg/mapper/plan_view.hpp"
+#include "evg/colour/colour.hpp"
+#include "evg/map/map_builder.hpp"
+#include "evg/views/panorama.hpp"
+#include "evg/views/plan_view.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {

@@ -5,7 +5,7 @@
 
 #include "command.hpp"
 #include "evg/core/error.hpp"
-#include "evg/mapper/ranges_io.hpp"
+#include "evg/io/ranges_io.hpp"
 #include "evg/metrics/baseline.hpp"
 #include "evg/metrics/score_inputs.hpp"
 #include "evg/metrics/score_json.hpp"
@@ -96,7 +96,7 @@ void score_grid(const ScoreOptions& o) {
 void score_ranges(const ScoreOptions& o) {
   if (!o.grid.empty()) throw InputError("score", 0, "GRID", "give a grid or --ranges, not both");
   const metrics::RangeScore score =
-      metrics::score_ranges(mapper::read_ranges(o.ranges), o.dataset, {}, progress_printer());
+      metrics::score_ranges(io::read_ranges(o.ranges), o.dataset, {}, progress_printer());
   std::printf("%s", metrics::format_range_score(score).c_str());
   if (!o.json_out.empty()) {
     metrics::write_range_score_json(o.json_out, score);

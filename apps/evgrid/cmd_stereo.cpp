@@ -8,9 +8,9 @@
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
-#include "evg/mapper/map_builder.hpp"
-#include "evg/mapper/ranges_io.hpp"
-#include "evg/mapper/stereo.hpp"
+#include "evg/map/map_builder.hpp"
+#include "evg/io/ranges_io.hpp"
+#include "evg/stereo/stereo.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
@@ -67,7 +67,7 @@ void run_stereo(const StereoArgs& a) {
   if (views.empty()) throw InputError(a.dataset_dir, 0, "views", "no views to range");
   const mapper::StereoRanger ranger(dataset.rig, params);
   if (!a.sectors_png.empty()) write_sector_picture(ranger, dataset, views.front(), a.sectors_png);
-  mapper::RangesFile file;
+  io::RangesFile file;
   file.dataset = a.dataset_dir;
   file.max_range_m = params.max_range_m;
   file.cameras = ranger.cameras();
@@ -80,7 +80,7 @@ void run_stereo(const StereoArgs& a) {
     features += file.views.back().features.size();
     progress("stereo views", n + 1, views.size());
   }
-  mapper::write_ranges(a.out, file);
+  io::write_ranges(a.out, file);
   std::printf("views %zu, features %zu (%.0f per view), hypotheses per feature %.1f\n",
               views.size(), features, double(features) / views.size(),
               features ? double(hypotheses) / features : 0.0);

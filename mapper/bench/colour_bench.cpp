@@ -3,9 +3,9 @@
 // cells in the air, as stereo leaves them) seen by 6 cameras of 320 x 240.
 #include <benchmark/benchmark.h>
 
-#include "evg/mapper/colour.hpp"
-#include "evg/mapper/panorama.hpp"
-#include "evg/mapper/plan_view.hpp"
+#include "evg/colour/colour.hpp"
+#include "evg/views/panorama.hpp"
+#include "evg/views/plan_view.hpp"
 
 namespace {
 

@@ -5,9 +5,9 @@
 
 #include <random>
 
-#include "evg/mapper/evidence.hpp"
-#include "evg/mapper/map_builder.hpp"
-#include "evg/mapper/probability.hpp"
+#include "evg/evidence/evidence.hpp"
+#include "evg/map/map_builder.hpp"
+#include "evg/evidence/probability.hpp"
 
 namespace evg::mapper {
 namespace {

@@ -5,12 +5,13 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
-#include "evg/mapper/matcher_kernel.hpp"
-#include "evg/mapper/stereo.hpp"
-#include "evg/mapper/stereo_synthetic.hpp"
+#include "matcher_kernel.hpp"
+#include "evg/stereo/stereo.hpp"
+#include "evg/testing/stereo_synthetic.hpp"
 
 namespace {
 
+using namespace evg;
 using namespace evg::mapper;
 
 struct BenchView {

@@ -8,12 +8,13 @@
 
 #include <memory>
 
-#include "evg/mapper/map_builder.hpp"
-#include "evg/mapper/stereo.hpp"
-#include "evg/mapper/stereo_synthetic.hpp"
+#include "evg/map/map_builder.hpp"
+#include "evg/stereo/stereo.hpp"
+#include "evg/testing/stereo_synthetic.hpp"
 
 namespace {
 
+using namespace evg;
 using namespace evg::mapper;
 
 struct WholeView {

@@ -63,7 +63,7 @@ struct ViewTruth {
   std::vector<ImageU8> material;
 };
 
-RangeVerdict judge(const mapper::RangedFeature& f, const Rig& rig, const ViewTruth& truth,
+RangeVerdict judge(const evg::RangedFeature& f, const Rig& rig, const ViewTruth& truth,
                    double tolerance_m_per_z2) {
   RangeVerdict v;
   const CameraModel& m = rig.cameras.at(f.camera).model;
@@ -106,7 +106,7 @@ void RangeScoreParams::validate() const {
       throw InputError("range score", 0, "percentiles", "must be within 0..100");
 }
 
-RangeScore score_ranges(const mapper::RangesFile& ranges, const std::string& dataset_dir,
+RangeScore score_ranges(const io::RangesFile& ranges, const std::string& dataset_dir,
                         const RangeScoreParams& params, const ProgressFn& progress) {
   params.validate();
   io::Dataset ds = io::read_dataset(dataset_dir);
@@ -129,14 +129,14 @@ RangeScore score_ranges(const mapper::RangesFile& ranges, const std::string& dat
   Group overall;
   std::map<std::string, Group> by_material, by_camera;
   for (std::size_t n = 0; n < ranges.views.size(); ++n) {
-    const mapper::ViewRanges& view = ranges.views[n];
+    const evg::ViewRanges& view = ranges.views[n];
     const auto it = index.find(view.view_id);
     if (it == index.end() || it->second >= truth.views.size())
       throw InputError(dataset_dir + "/dataset.json", 0, view.view_id,
                        "the ranges name a view the data set (or its truth) does not have");
     const ViewTruth vt = read_view_truth(ds, truth.views[it->second]);
     Group this_view;
-    for (const mapper::RangedFeature& f : view.features) {
+    for (const evg::RangedFeature& f : view.features) {
       const CameraModel& m = ds.rig.cameras.at(f.camera).model;
       const double fb = m.fx * farthest_baseline(ds.rig, f.camera, used);
       const RangeVerdict v = judge(f, ds.rig, vt, params.tolerance_px / fb);

@@ -1,3 +1,9 @@
-if(TARGET evg_mapper)
-  evg_tests_per_file(mapper evg::mapper)
-endif()
+# Tests mirror the mapper's stages: one folder per stage library.
+add_subdirectory(stereo)
+add_subdirectory(calibrate)
+add_subdirectory(evidence)
+add_subdirectory(map)
+add_subdirectory(colour)
+add_subdirectory(views)
+add_subdirectory(export)
+add_subdirectory(learn)

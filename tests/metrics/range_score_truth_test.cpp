@@ -53,9 +53,9 @@ Rig write_tiny_dataset(const std::string& dir) {
 }
 
 // A feature at pixel (x, y) of camera 0 whose best z-depth is kZ + dz.
-mapper::RangedFeature feature(const Rig& rig, int x, int y, double dz) {
+evg::RangedFeature feature(const Rig& rig, int x, int y, double dz) {
   const CameraModel& m = rig.cameras[0].model;
-  mapper::RangedFeature f;
+  evg::RangedFeature f;
   f.camera = 0;
   f.pixel = Vec2(x, y);
   const Vec3 d = Vec3((x - m.cx) / m.fx, (y - m.cy) / m.fy, 1).normalized();
@@ -69,8 +69,8 @@ TEST(RangeScore, CorrectWithinOnePixelOfDisparityByMaterial) {
   test::TempDir dir;
   const Rig rig = write_tiny_dataset(dir.path());
   const double tol = kZ * kZ / (rig.cameras[0].model.fx * 0.12);  // equilateral: b = 0.12 m
-  mapper::RangesFile file;
-  mapper::ViewRanges view;
+  io::RangesFile file;
+  evg::ViewRanges view;
   view.view_id = "v000";
   view.features = {feature(rig, 10, 20, 0.5 * tol),  feature(rig, 12, 20, -0.9 * tol),
                    feature(rig, 14, 20, 1.5 * tol),  feature(rig, 40, 20, 0.1 * tol),
@@ -94,8 +94,8 @@ TEST(RangeScore, CorrectWithinOnePixelOfDisparityByMaterial) {
   EXPECT_EQ(score_ranges(file, dir.path(), loose).overall.correct, 4u);
   EXPECT_EQ(s.outside_search, 0u);
   // A surface nearer than the first hypothesis: no range on the curve could be right.
-  mapper::RangesFile near = file;
-  mapper::RangedFeature& f = near.views[0].features[0];
+  io::RangesFile near = file;
+  evg::RangedFeature& f = near.views[0].features[0];
   for (float& r : f.ranges) r += 10.0f;
   const RangeScore sn = score_ranges(near, dir.path(), RangeScoreParams{});
   EXPECT_EQ(sn.outside_search, 1u);
@@ -110,7 +110,7 @@ TEST(RangeScore, CorrectWithinOnePixelOfDisparityByMaterial) {
 TEST(RangeScore, UnknownViewAndBadParametersAreErrors) {
   test::TempDir dir;
   (void)write_tiny_dataset(dir.path());
-  mapper::RangesFile file;
+  io::RangesFile file;
   file.views.push_back({"v999", {}});
   EXPECT_THROW((void)score_ranges(file, dir.path(), RangeScoreParams{}), InputError);
   RangeScoreParams bad;

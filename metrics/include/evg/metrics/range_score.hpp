@@ -10,7 +10,7 @@
 
 #include "evg/core/progress.hpp"
 #include "evg/io/dataset.hpp"
-#include "evg/mapper/ranges_io.hpp"
+#include "evg/io/ranges_io.hpp"
 
 namespace evg::metrics {
 
@@ -63,7 +63,7 @@ struct RangeVerdict {
 
 /// Scores every view of `ranges` against the truth of `dataset_dir` (reads truth/ and the
 /// reported calibration). Throws evg::InputError for a view id the data set lacks.
-[[nodiscard]] RangeScore score_ranges(const mapper::RangesFile& ranges,
+[[nodiscard]] RangeScore score_ranges(const io::RangesFile& ranges,
                                       const std::string& dataset_dir,
                                       const RangeScoreParams& params,
                                       const ProgressFn& progress = {});

@@ -9,8 +9,6 @@
 
 namespace evg::sim {
 
-using Rgb8 = std::array<std::uint8_t, 3>;
-
 /// Width of `text` drawn at `scale` [px] (5 x 7 glyphs on a 6 px advance, times scale).
 [[nodiscard]] int text_width(const std::string& text, int scale = 1);
 

@@ -1,0 +1,7 @@
+# evg::io: the on-disk contract (data set, grid, colour, calibration and ranges files, images).
+# OpenImageIO and JSON stay private.
+evg_module(io
+  SOURCES src/image_io.cpp src/grid_io.cpp src/dataset_io.cpp src/json_geometry.cpp
+          src/atomic_file.cpp src/calibration_io.cpp src/ranges_io.cpp
+  PUBLIC evg::core
+  PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)

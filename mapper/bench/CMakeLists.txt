@@ -1,0 +1,10 @@
+# bench_mapper: Google Benchmark targets of the mapper's stages (docs/performance.md).
+add_executable(bench_mapper stereo_bench.cpp evidence_bench.cpp colour_bench.cpp
+                            whole_view_bench.cpp)
+target_link_libraries(bench_mapper PRIVATE evg::warnings evg::stereo evg::evidence evg::map
+                      evg::colour evg::views evg::mapper_testing TBB::tbb
+                      benchmark::benchmark_main)
+# The matcher's kernel header is private to evg::stereo; its benchmark may see it.
+target_include_directories(bench_mapper PRIVATE ${PROJECT_SOURCE_DIR}/mapper/stereo/src)
+target_compile_definitions(bench_mapper PRIVATE EVG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_mapper PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

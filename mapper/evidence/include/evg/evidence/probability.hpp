@@ -1,0 +1,24 @@
+#pragma once
+// Match curve -> probability along the ray (docs/sensor-model.md, "Bayes' rule"):
+//   P(D = k | curve) proportional to P(D = k) G(c_k) / H(c_k),
+// H the histogram of the curve's own values (chance matches), G the Gaussian noise model of the
+// correct match, P(D = k) the prior along the ray.
+#include <cstddef>
+#include <vector>
+
+#include "evg/core/match_curve.hpp"
+#include "evg/evidence/sensor_model.hpp"
+
+namespace evg::mapper {
+
+/// The default prior over n hypotheses, slightly favouring far: 1 + bias k / (n - 1), sum 1.
+[[nodiscard]] std::vector<double> default_prior(std::size_t n, const SensorModel& model);
+
+/// Posterior over the feature's hypotheses (sums to 1), or all zeros when the curve has no
+/// finite cost. `prior` (same length as the curve, any positive scale) defaults to
+/// default_prior(). Throws evg::ShapeError when the lengths disagree.
+[[nodiscard]] std::vector<double> range_probabilities(const RangedFeature& feature,
+                                                      const SensorModel& model,
+                                                      const std::vector<double>& prior = {});
+
+}  // namespace evg::mapper

@@ -1,0 +1,110 @@
+#pragma once
+// Learning the sensor model by colour variance (the seed's criterion, with Two Thresholds):
+// map the learning views with a candidate model, colour the lean (upper-threshold) grid from
+// the ground and overhead images and the fat (lower-threshold) grid from the ground images
+// only, and minimise the average of their colour variances plus penalties for seen cells left
+// unknown and for rays that meet no cell. NLopt (derivative-free, bounded) proposes the models;
+// every evaluation is checkpointed so a stopped run resumes where it was.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "evg/core/grid.hpp"
+#include "evg/core/progress.hpp"
+#include "evg/core/rig.hpp"
+#include "evg/colour/colour.hpp"
+#include "evg/map/map_builder.hpp"
+#include "evg/core/match_curve.hpp"
+#include "evg/evidence/sensor_model.hpp"
+
+namespace evg::mapper {
+
+/// One tuned parameter and the range learning searches.
+struct LearnedParameter {
+  std::string name;  ///< a key of sensor_parameters()
+  double lower = 0;
+  double upper = 1;
+};
+
+/// The dozen parameters learned by default, with search ranges narrower than validity.
+[[nodiscard]] std::vector<LearnedParameter> default_learned_parameters();
+
+/// Looks parameters up by name with the default ranges; throws evg::InputError naming the key.
+[[nodiscard]] std::vector<LearnedParameter> learned_parameters_by_name(
+    const std::vector<std::string>& names);
+
+struct LearnOptions {
+  std::vector<LearnedParameter> parameters = default_learned_parameters();
+  int max_evals = 80;                ///< criterion evaluations, counting resumed ones
+  std::string algorithm = "bobyqa";  ///< "bobyqa", "sbplx" or "neldermead"
+  double initial_step = 0.1;         ///< first step, as a fraction of each range
+  Thresholds thresholds;             ///< upper: the lean grid, lower: the fat grid
+  double unknown_penalty = 200.0;    ///< [grey^2] per unit fraction of touched cells unknown
+  double miss_penalty = 200.0;       ///< [grey^2] per unit fraction of rays meeting no cell
+  int pixel_stride = 2;              ///< colour from every n-th pixel (speed)
+  bool prior_probe = true;           ///< map with the Prior Probe (learns its scale)
+  void validate() const;             ///< throws evg::InputError naming the field
+};
+
+/// What a criterion evaluation does not recompute: ranges and images of the learning views.
+struct LearnData {
+  GridSpec spec;
+  Rig rig;
+  std::vector<ViewRanges> ranges;     ///< stereo of the learning views (model-independent)
+  std::vector<ColourSource> sources;  ///< plain images: the learning views and the overheads
+};
+
+/// The criterion's parts for one model.
+struct Criterion {
+  double score = 0;             ///< what is minimised [grey^2]
+  double upper_variance = 0;    ///< lean grid, ground + overhead images [grey^2]
+  double lower_variance = 0;    ///< fat grid, ground images [grey^2]
+  double unknown_fraction = 0;  ///< touched cells (evidence != 0) left between the thresholds
+  double miss_fraction = 0;     ///< mean over both grids of rays that met no cell
+  double seconds = 0;           ///< wall time of the evaluation [s]
+  double map_seconds = 0;       ///< of which mapping (evidence) [s]
+  double colour_seconds = 0;    ///< of which colouring both grids [s]
+};
+
+/// Maps and colours one model (the unit learning repeats).
+[[nodiscard]] Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
+                                           const LearnOptions& options);
+
+/// One evaluated point, as the checkpoint stores it.
+struct LearnEvaluation {
+  std::vector<double> values;  ///< parameter values, in options.parameters order
+  Criterion criterion;
+};
+
+struct LearnResult {
+  SensorModel best;
+  LearnEvaluation best_evaluation;
+  std::vector<LearnEvaluation> history;  ///< in evaluation order, resumed ones first
+  std::size_t resumed = 0;               ///< evaluations taken from the checkpoint
+  std::string stop_reason;
+};
+
+/// Called after each evaluation (new or resumed), for the terminal.
+using LearnObserver = std::function<void(const LearnEvaluation&, std::size_t index, bool resumed)>;
+
+/// Minimises the criterion from `start`. If `checkpoint_path` is not empty, every evaluation
+/// is appended to it (rewritten atomically); with `resume`, its evaluations replay first: the
+/// optimiser is deterministic, so it asks for the same points and gets the stored scores.
+/// Throws evg::InputError if the checkpoint was made with other parameters.
+[[nodiscard]] LearnResult learn_sensor_model(const LearnData& data, const SensorModel& start,
+                                             const LearnOptions& options,
+                                             const std::string& checkpoint_path, bool resume,
+                                             const LearnObserver& observer = {});
+
+/// Checkpoint file (JSON): parameter names and the evaluations so far.
+void write_learn_checkpoint(const std::string& path, const std::vector<LearnedParameter>& params,
+                            const std::vector<LearnEvaluation>& history);
+/// Throws evg::IoError if unreadable, evg::InputError naming the file and key if malformed.
+[[nodiscard]] std::vector<LearnEvaluation> read_learn_checkpoint(
+    const std::string& path, const std::vector<LearnedParameter>& params);
+
+/// The learning curve (score per evaluation and best so far) as a small RGB plot.
+[[nodiscard]] ImageU8 plot_learning_curve(const std::vector<LearnEvaluation>& history,
+                                          int width = 640, int height = 360);
+
+}  // namespace evg::mapper

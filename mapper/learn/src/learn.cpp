@@ -1,0 +1,115 @@
+// The learning criterion: colour variance of the lean and fat grids (Two Thresholds).
+#include "evg/learn/learn.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "evg/core/error.hpp"
+
+namespace evg::mapper {
+namespace {
+
+/// Fraction of touched cells (evidence != 0) that the thresholds leave unknown.
+double unknown_fraction(const DenseGrid<float>& grid, const Thresholds& t) {
+  using Counts = std::pair<std::size_t, std::size_t>;  // touched, unknown
+  const Counts c = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, grid.size(), 1 << 16), Counts{0, 0},
+      [&](const tbb::blocked_range<std::size_t>& r, Counts acc) {
+        for (std::size_t n = r.begin(); n != r.end(); ++n) {
+          const float v = grid[n];
+          if (v == 0.0f) continue;
+          ++acc.first;
+          if (t.classify(v) == CellClass::kUnknown) ++acc.second;
+        }
+        return acc;
+      },
+      [](Counts a, const Counts& b) {
+        return Counts{a.first + b.first, a.second + b.second};
+      });
+  return c.first ? double(c.second) / double(c.first) : 1.0;
+}
+
+}  // namespace
+
+std::vector<LearnedParameter> default_learned_parameters() {
+  return {{"noise_sigma_grey", 0.1, 4.0},   {"prior_far_bias", 0.0, 3.0},
+          {"range_sigma_px", 0.1, 3.0},     {"range_sigma_min_m", 0.005, 0.06},
+          {"occupied_sharpness", 0.0, 2.0}, {"occupied_weight", 0.3, 4.0},
+          {"empty_weight", 0.05, 2.0},      {"empty_margin_sigmas", 0.5, 4.0},
+          {"cone_half_width_px", 0.3, 4.0}, {"occupied_lateral_scale", 0.5, 3.0},
+          {"lateral_edge_cells", 0.1, 2.0}, {"prior_probe_scale", 0.05, 3.0}};
+}
+
+std::vector<LearnedParameter> learned_parameters_by_name(const std::vector<std::string>& names) {
+  const std::vector<LearnedParameter> defaults = default_learned_parameters();
+  std::vector<LearnedParameter> out;
+  for (const std::string& name : names) {
+    bool found = false;
+    for (const LearnedParameter& p : defaults) {
+      if (p.name != name) continue;
+      out.push_back(p);
+      found = true;
+    }
+    if (found) continue;
+    for (const SensorParameter& p : sensor_parameters()) {  // any other tunable, full range
+      if (p.name != name) continue;
+      out.push_back({name, p.lower, p.upper});
+      found = true;
+    }
+    if (!found) throw InputError("", 0, "--params", "'" + name + "' is not a sensor parameter");
+  }
+  return out;
+}
+
+void LearnOptions::validate() const {
+  if (parameters.empty()) throw InputError("", 0, "parameters", "nothing to learn");
+  for (const LearnedParameter& p : parameters)
+    if (!(p.lower < p.upper)) throw InputError("", 0, p.name, "lower bound must be below upper");
+  if (max_evals < 1) throw InputError("", 0, "max_evals", "must be at least 1");
+  if (algorithm != "bobyqa" && algorithm != "sbplx" && algorithm != "neldermead")
+    throw InputError("", 0, "algorithm", "'" + algorithm + "': use bobyqa, sbplx or neldermead");
+  if (!(initial_step > 0 && initial_step <= 0.5))
+    throw InputError("", 0, "initial_step", "must be in (0, 0.5]");
+  thresholds.validate();
+  if (!(unknown_penalty >= 0)) throw InputError("", 0, "unknown_penalty", "must be >= 0");
+  if (!(miss_penalty >= 0)) throw InputError("", 0, "miss_penalty", "must be >= 0");
+  if (pixel_stride < 1) throw InputError("", 0, "pixel_stride", "must be at least 1");
+}
+
+Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
+                             const LearnOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  MapOptions map_options;  // the map as `evgrid map` builds it: both passes, contested cells
+  map_options.prior_probe = options.prior_probe;
+  const DenseGrid<float> grid =
+      build_map_from_ranges(data.spec, data.rig, data.ranges, model, map_options);
+  const auto mapped = std::chrono::steady_clock::now();
+  ColourOptions lean;
+  lean.pixel_stride = options.pixel_stride;
+  lean.opaque_above = options.thresholds.occupied;
+  ColourOptions fat = lean;
+  // Unknown cells are opaque in the fat grid; overhead cameras would sit inside them.
+  fat.opaque_above = std::nextafter(options.thresholds.empty, -1e30f);
+  fat.include_overhead = false;
+  const ColourScore upper = score_colours(project_colours(grid, data.sources, lean));
+  const ColourScore lower = score_colours(project_colours(grid, data.sources, fat));
+  const auto coloured = std::chrono::steady_clock::now();
+  Criterion c;
+  c.upper_variance = upper.mean_variance;
+  c.lower_variance = lower.mean_variance;
+  c.unknown_fraction = unknown_fraction(grid, options.thresholds);
+  c.miss_fraction = 1.0 - 0.5 * (upper.hit_fraction + lower.hit_fraction);
+  c.score = 0.5 * (c.upper_variance + c.lower_variance) +
+            options.unknown_penalty * c.unknown_fraction + options.miss_penalty * c.miss_fraction;
+  using Seconds = std::chrono::duration<double>;
+  c.seconds = Seconds(std::chrono::steady_clock::now() - start).count();
+  c.map_seconds = Seconds(mapped - start).count();
+  c.colour_seconds = Seconds(coloured - mapped).count();
+  return c;
+}
+
+}  // namespace evg::mapper

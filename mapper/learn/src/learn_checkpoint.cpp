@@ -1,0 +1,106 @@
+// The learning checkpoint: every evaluated point with its criterion, as JSON.
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "evg/core/error.hpp"
+#include "evg/io/atomic_file.hpp"
+#include "evg/learn/learn.hpp"
+
+namespace evg::mapper {
+namespace {
+
+constexpr const char* kFormat = "evgrid-learn-checkpoint";
+
+nlohmann::json criterion_json(const Criterion& c) {
+  return {{"score", c.score},
+          {"upper_variance", c.upper_variance},
+          {"lower_variance", c.lower_variance},
+          {"unknown_fraction", c.unknown_fraction},
+          {"miss_fraction", c.miss_fraction},
+          {"seconds", c.seconds},
+          {"map_seconds", c.map_seconds},
+          {"colour_seconds", c.colour_seconds}};
+}
+
+double number(const nlohmann::json& j, const char* key, const std::string& path) {
+  if (!j.contains(key) || !j[key].is_number())
+    throw InputError(path, 0, key, "missing or not a number");
+  return j[key].get<double>();
+}
+
+LearnEvaluation evaluation_of(const nlohmann::json& e, std::size_t n, const std::string& path) {
+  LearnEvaluation out;
+  if (!e.contains("values") || !e["values"].is_array() || e["values"].size() != n)
+    throw InputError(path, 0, "values", "each evaluation needs " + std::to_string(n) + " values");
+  for (const auto& v : e["values"]) {
+    if (!v.is_number()) throw InputError(path, 0, "values", "not a number");
+    out.values.push_back(v.get<double>());
+  }
+  Criterion& c = out.criterion;
+  c.score = number(e, "score", path);
+  c.upper_variance = number(e, "upper_variance", path);
+  c.lower_variance = number(e, "lower_variance", path);
+  c.unknown_fraction = number(e, "unknown_fraction", path);
+  c.miss_fraction = number(e, "miss_fraction", path);
+  c.seconds = number(e, "seconds", path);
+  // Timing parts came later: optional, so earlier checkpoints still resume.
+  if (e.contains("map_seconds")) c.map_seconds = number(e, "map_seconds", path);
+  if (e.contains("colour_seconds")) c.colour_seconds = number(e, "colour_seconds", path);
+  return out;
+}
+
+}  // namespace
+
+void write_learn_checkpoint(const std::string& path, const std::vector<LearnedParameter>& params,
+                            const std::vector<LearnEvaluation>& history) {
+  nlohmann::json j;
+  j["format"] = kFormat;
+  j["version"] = 1;
+  for (const LearnedParameter& p : params)
+    j["parameters"].push_back({{"name", p.name}, {"lower", p.lower}, {"upper", p.upper}});
+  j["evaluations"] = nlohmann::json::array();
+  for (const LearnEvaluation& e : history) {
+    nlohmann::json ej = criterion_json(e.criterion);
+    ej["values"] = e.values;
+    j["evaluations"].push_back(ej);
+  }
+  io::write_atomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp);
+    out << j.dump(1) << "\n";  // doubles are written with round-trip precision
+    if (!out) throw IoError(tmp, "cannot write the checkpoint");
+  });
+}
+
+std::vector<LearnEvaluation> read_learn_checkpoint(const std::string& path,
+                                                   const std::vector<LearnedParameter>& params) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path, "cannot read the checkpoint");
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw IoError(path, std::string("corrupt checkpoint: ") + e.what());
+  }
+  if (!j.is_object() || j.value("format", "") != kFormat)
+    throw InputError(path, 0, "format", std::string("not an ") + kFormat + " file");
+  if (j.value("version", 0) != 1) throw InputError(path, 0, "version", "unsupported version");
+  const auto& jp = j.at("parameters");
+  bool same = jp.is_array() && jp.size() == params.size();
+  for (std::size_t i = 0; same && i < params.size(); ++i)
+    same = jp[i].value("name", "") == params[i].name &&
+           jp[i].value("lower", 0.0) == params[i].lower &&
+           jp[i].value("upper", 0.0) == params[i].upper;
+  if (!same)
+    throw InputError(path, 0, "parameters",
+                     "the checkpoint was made with other parameters or ranges; use a new one");
+  std::vector<LearnEvaluation> out;
+  if (!j.contains("evaluations") || !j["evaluations"].is_array())
+    throw InputError(path, 0, "evaluations", "missing");
+  for (const auto& e : j["evaluations"]) out.push_back(evaluation_of(e, params.size(), path));
+  return out;
+}
+
+}  // namespace evg::mapper

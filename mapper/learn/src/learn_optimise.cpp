@@ -1,0 +1,141 @@
+// The learning loop: NLopt (derivative-free, bounded) over the normalised parameters, with
+// every evaluation checkpointed and replayed on resume.
+#include <cmath>
+#include <exception>
+#include <nlopt.hpp>
+
+#include "evg/core/error.hpp"
+#include "evg/learn/learn.hpp"
+
+namespace evg::mapper {
+namespace {
+
+nlopt::algorithm algorithm_of(const std::string& name) {
+  if (name == "sbplx") return nlopt::LN_SBPLX;
+  if (name == "neldermead") return nlopt::LN_NELDERMEAD;
+  return nlopt::LN_BOBYQA;
+}
+
+double SensorModel::*member_of(const std::string& name) {
+  for (const SensorParameter& p : sensor_parameters())
+    if (p.name == name) return p.member;
+  throw InputError("", 0, name, "not a sensor parameter");
+}
+
+SensorModel with_values(SensorModel m, const std::vector<LearnedParameter>& params,
+                        const std::vector<double>& values) {
+  for (std::size_t i = 0; i < params.size(); ++i) m.*member_of(params[i].name) = values[i];
+  return m;
+}
+
+bool same_point(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::abs(a[i] - b[i]) > 1e-12 * (1.0 + std::abs(a[i]))) return false;
+  return true;
+}
+
+const char* describe(nlopt::result r) {
+  switch (r) {
+    case nlopt::MAXEVAL_REACHED:
+      return "evaluation budget reached";
+    case nlopt::FTOL_REACHED:
+      return "score tolerance reached";
+    case nlopt::XTOL_REACHED:
+      return "parameter tolerance reached";
+    case nlopt::STOPVAL_REACHED:
+      return "target score reached";
+    default:
+      return "optimiser finished";
+  }
+}
+
+/// The state the objective needs: replay queue, history, checkpoint.
+struct Loop {
+  const LearnData& data;
+  const SensorModel& start;
+  const LearnOptions& options;
+  const std::string& checkpoint;
+  const LearnObserver& observer;
+  std::vector<LearnEvaluation> replay;
+  std::size_t replayed = 0;
+  bool replaying = true;
+  LearnResult result;
+  std::exception_ptr error;
+
+  double evaluate(const std::vector<double>& unit) {
+    std::vector<double> values(unit.size());
+    for (std::size_t i = 0; i < unit.size(); ++i) {
+      const LearnedParameter& p = options.parameters[i];
+      values[i] = p.lower + std::clamp(unit[i], 0.0, 1.0) * (p.upper - p.lower);
+    }
+    LearnEvaluation e;
+    const bool resumed =
+        replaying && replayed < replay.size() && same_point(replay[replayed].values, values);
+    if (resumed) {
+      e = replay[replayed++];
+    } else {
+      replaying = false;  // the optimiser left the recorded path: evaluate from here on
+      e.values = values;
+      e.criterion =
+          evaluate_criterion(data, with_values(start, options.parameters, values), options);
+    }
+    result.history.push_back(e);
+    if (resumed) ++result.resumed;
+    if (result.history.size() == 1 || e.criterion.score < result.best_evaluation.criterion.score)
+      result.best_evaluation = e;
+    if (!resumed && !checkpoint.empty())
+      write_learn_checkpoint(checkpoint, options.parameters, result.history);
+    if (observer) observer(e, result.history.size() - 1, resumed);
+    return e.criterion.score;
+  }
+};
+
+}  // namespace
+
+LearnResult learn_sensor_model(const LearnData& data, const SensorModel& start,
+                               const LearnOptions& options, const std::string& checkpoint_path,
+                               bool resume, const LearnObserver& observer) {
+  options.validate();
+  start.validate("start model");
+  Loop loop{data, start, options, checkpoint_path, observer, {}, 0, true, {}, nullptr};
+  if (resume && !checkpoint_path.empty())
+    loop.replay = read_learn_checkpoint(checkpoint_path, options.parameters);
+  const std::size_t n = options.parameters.size();
+  nlopt::opt opt(algorithm_of(options.algorithm), unsigned(n));
+  opt.set_lower_bounds(std::vector<double>(n, 0.0));
+  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  opt.set_maxeval(options.max_evals);
+  opt.set_xtol_rel(1e-4);
+  opt.set_initial_step(options.initial_step);
+  opt.set_min_objective(
+      [](unsigned, const double* x, double*, void* self) {
+        Loop& l = *static_cast<Loop*>(self);
+        try {
+          return l.evaluate(std::vector<double>(x, x + l.options.parameters.size()));
+        } catch (...) {
+          l.error = std::current_exception();
+          throw nlopt::forced_stop();
+        }
+      },
+      &loop);
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i) {  // the start model, clamped into the search box
+    const LearnedParameter& p = options.parameters[i];
+    x[i] = std::clamp((start.*member_of(p.name) - p.lower) / (p.upper - p.lower), 0.0, 1.0);
+  }
+  double best_score = 0;
+  try {
+    loop.result.stop_reason = describe(opt.optimize(x, best_score));
+  } catch (const nlopt::roundoff_limited&) {
+    loop.result.stop_reason = "optimiser limited by round-off";
+  } catch (const nlopt::forced_stop&) {
+    loop.result.stop_reason = "stopped";
+  }
+  if (loop.error) std::rethrow_exception(loop.error);
+  if (loop.result.history.empty()) throw Error("learning made no evaluation");
+  loop.result.best = with_values(start, options.parameters, loop.result.best_evaluation.values);
+  return loop.result;
+}
+
+}  // namespace evg::mapper

@@ -1,0 +1,71 @@
+#pragma once
+// Trinocular matching: SSD of round colour windows with a clipped mean-difference term, stepped
+// along the interest camera's ray, with a fine search around the nominal track in every other
+// camera. match_features() is the fast kernel; match_feature_reference() the plain loops that
+// tests compare it against.
+#include <vector>
+
+#include "evg/core/rig.hpp"
+#include "evg/stereo/interest.hpp"
+#include "evg/core/match_curve.hpp"
+#include "evg/stereo/rectify.hpp"
+#include "evg/stereo/stereo_params.hpp"
+
+namespace evg::mapper {
+
+/// One row of a window: pixels (dx0 .. dx0 + length - 1, dy) around the centre.
+struct WindowRun {
+  int dy = 0;
+  int dx0 = 0;
+  int length = 0;
+};
+
+struct MatchWindow {
+  std::vector<WindowRun> runs;
+  int radius = 0;  ///< largest |dx| or |dy| [px]
+  int area = 0;    ///< pixels in the window
+
+  /// Round: the disc x^2 + y^2 <= R^2 whose pixel count is nearest `area_px`. Square: the
+  /// s x s square with s^2 nearest `area_px` (even sides reach one pixel further left/up).
+  [[nodiscard]] static MatchWindow make(double area_px, bool round);
+};
+
+/// One view, ready to match: the ideal cameras in the world and their rectified images.
+struct MatchView {
+  std::vector<int> cameras;          ///< rig index per slot
+  std::vector<CameraModel> models;   ///< ideal camera per slot
+  std::vector<Pose> T_world_camera;  ///< per slot
+  std::vector<MatchImage> images;    ///< per slot
+  std::vector<MatchImage> means;     ///< per slot: window mean at each pixel (same layout);
+                                     ///< empty where the view was prepared for ranging only
+};
+
+/// Everything the cost of one view needs besides the images.
+struct MatchSetup {
+  StereoParams params;
+  MatchWindow window;
+  [[nodiscard]] int margin_px() const { return window.radius + params.fine_radius_px; }
+  [[nodiscard]] int border_px() const { return margin_px() + 2; }
+};
+
+[[nodiscard]] MatchSetup make_match_setup(const StereoParams& params);
+
+/// Per-pixel window means of an image (RGBX, same layout and border).
+[[nodiscard]] MatchImage window_means(const MatchImage& image, const MatchWindow& window);
+
+/// Range hypotheses [m] along the ray from slot `slot` through `dir_world`: steps of about
+/// params.step_px in the fastest-moving other camera, never below params.voxel_m, keeping only
+/// ranges every other camera sees with the fine search and window inside its image.
+[[nodiscard]] std::vector<float> range_hypotheses(const MatchView& view, const MatchSetup& setup,
+                                                  int slot, const Vec3& dir_world);
+
+/// The match curve of every interest point (TBB over features; deterministic).
+[[nodiscard]] std::vector<RangedFeature> match_features(const MatchView& view,
+                                                        const MatchSetup& setup,
+                                                        const std::vector<InterestPoint>& points);
+
+/// The same curve for one point by straightforward loops in double precision.
+[[nodiscard]] RangedFeature match_feature_reference(const MatchView& view, const MatchSetup& setup,
+                                                    const InterestPoint& point);
+
+}  // namespace evg::mapper

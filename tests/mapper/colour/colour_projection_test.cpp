@@ -1,0 +1,238 @@
+// Colour projection on an analytic scene: a wall of cells with a known colour per cell, seen by
+// cameras whose images are rendered by intersecting each pixel ray with the wall plane.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "evg/core/error.hpp"
+#include "evg/io/grid_io.hpp"
+#include "evg/colour/colour.hpp"
+#include "evg/test/temp_dir.hpp"
+
+namespace evg::mapper {
+namespace {
+
+constexpr int kWallI = 30;  // the wall occupies cells i = 30, its front face at x = 1.5 m
+
+GridSpec scene_spec() {
+  GridSpec s;
+  s.dims = CellIndex(40, 40, 20);
+  s.cell_size = 0.05;
+  return s;
+}
+
+std::array<std::uint8_t, 3> wall_colour(int j, int k) {
+  return {std::uint8_t((j * 37 + k * 11) % 251), std::uint8_t((j * 13 + k * 71) % 241),
+          std::uint8_t((j * 5 + k * 3) * 7 % 255)};
+}
+
+DenseGrid<float> wall_grid() {
+  DenseGrid<float> g(scene_spec(), -2.0f);
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 40; ++j) g.at(CellIndex(kWallI, j, k)) = 3.0f;
+  return g;
+}
+
+Pose camera_pose(const Vec3& p_world, double yaw) {
+  return make_pose(p_world, yaw) * Pose(R_body_optical());
+}
+
+/// Pixel colours by intersecting each ray with the wall's front face (x = 1.5 m).
+ColourSource render_wall(const Vec3& p_world, double yaw, const std::string& id) {
+  ColourSource s;
+  s.view_id = id;
+  s.camera = CameraModel::ideal(160, 120, 1.0);
+  s.T_world_camera = camera_pose(p_world, yaw);
+  s.image = ImageU8(160, 120, 3, 0);
+  const GridSpec spec = scene_spec();
+  for (int v = 0; v < 120; ++v) {
+    for (int u = 0; u < 160; ++u) {
+      const Vec3 d = s.T_world_camera.linear() * s.camera.ray(Vec2(u, v));
+      if (d.x() <= 0) continue;
+      const Vec3 hit = p_world + d * ((kWallI * spec.cell_size - p_world.x()) / d.x());
+      const CellIndex c = spec.cell_of(hit);
+      if (!spec.contains(c)) continue;
+      const auto rgb = wall_colour(c.y(), c.z());
+      for (int ch = 0; ch < 3; ++ch) s.image.at(u, v, ch) = rgb[ch];
+    }
+  }
+  return s;
+}
+
+std::vector<ColourSource> two_views() {
+  return {render_wall(Vec3(0.3, 0.8, 0.5), 0.15, "a"),
+          render_wall(Vec3(0.4, 1.3, 0.45), -0.2, "b")};
+}
+
+/// Fraction of painted cells whose mean is within `tolerance` grey levels of the wall colour.
+double fraction_with_true_colour(const CellColours& cc, double tolerance) {
+  std::size_t painted = 0, right = 0;
+  for (std::size_t n = 0; n < cc.cells.size(); ++n) {
+    if (cc.stats[n].count == 0) continue;
+    ++painted;
+    const CellIndex c = cc.spec.cell_of_linear(cc.cells[n]);
+    const auto truth = wall_colour(c.y(), c.z());
+    double worst = 0;
+    for (int ch = 0; ch < 3; ++ch)
+      worst = std::max(worst, std::abs(cc.stats[n].mean[ch] * 255.0 - truth[ch]));
+    if (worst <= tolerance) ++right;
+  }
+  return painted ? double(right) / painted : 0.0;
+}
+
+TEST(CellColourStats, WelfordMatchesTwoPassVarianceFarFromZero) {
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.0f, 0.01f);
+  CellColourStats st;
+  std::vector<float> xs;
+  for (int i = 0; i < 5000; ++i) {
+    const float x = 0.9f + noise(rng);  // a large offset is where naive sums lose precision
+    xs.push_back(x);
+    st.add({x, x, x});
+  }
+  double mean = 0, ss = 0;
+  for (float x : xs) mean += x;
+  mean /= xs.size();
+  for (float x : xs) ss += (x - mean) * (x - mean);
+  const double var_grey2 = 255.0 * 255.0 * ss / (xs.size() - 1);
+  EXPECT_NEAR(st.mean[0], mean, 1e-5);
+  EXPECT_NEAR(st.variance_grey2(), var_grey2, 1e-3 * var_grey2);
+}
+
+TEST(ExposedCells, SolidBoxKeepsOnlyItsShell) {
+  DenseGrid<float> g(scene_spec(), 0.0f);
+  for (int k = 5; k < 9; ++k)
+    for (int j = 5; j < 9; ++j)
+      for (int i = 5; i < 9; ++i) g.at(CellIndex(i, j, k)) = 1.0f;
+  std::size_t opaque = 0;
+  const auto cells = exposed_opaque_cells(g, 0.5f, &opaque);
+  EXPECT_EQ(opaque, 64u);
+  EXPECT_EQ(cells.size(), 64u - 8u);
+  EXPECT_TRUE(std::is_sorted(cells.begin(), cells.end()));
+  EXPECT_TRUE(exposed_opaque_cells(g, 1.0f).empty());  // strictly above the threshold
+}
+
+TEST(ColourProjection, WallCellsReceiveTheirOwnColourFromBothViews) {
+  const DenseGrid<float> g = wall_grid();
+  const CellColours cc = project_colours(g, two_views(), ColourOptions{});
+  EXPECT_GT(fraction_with_true_colour(cc, 0.5), 0.99);
+  const ColourScore s = score_colours(cc);
+  EXPECT_GT(s.cells_scored, 200u);
+  EXPECT_GT(s.hit_fraction, 0.5);
+}
+
+TEST(ColourProjection, SpuriousCellsInFrontOfTheWallRaiseTheVariance) {
+  DenseGrid<float> g = wall_grid();
+  const double clean =
+      score_colours(project_colours(g, two_views(), ColourOptions{})).mean_variance;
+  // A floating slab where there is nothing: each view paints it with a different background.
+  for (int k = 8; k < 12; ++k)
+    for (int j = 18; j < 24; ++j) g.at(CellIndex(20, j, k)) = 3.0f;
+  const CellColours cc = project_colours(g, two_views(), ColourOptions{});
+  EXPECT_GT(score_colours(cc).mean_variance, clean + 20.0);
+  double slab_sum = 0;
+  int slab_scored = 0;
+  for (std::size_t n = 0; n < cc.cells.size(); ++n) {
+    if (cc.spec.cell_of_linear(cc.cells[n]).x() != 20 || cc.stats[n].count < 2) continue;
+    slab_sum += cc.stats[n].variance_grey2();
+    ++slab_scored;
+  }
+  ASSERT_GT(slab_scored, 5);
+  EXPECT_GT(slab_sum / slab_scored, 300.0);  // the two views paint it with different wall cells
+}
+
+TEST(ColourProjection, OccludedCellsAreNotPainted) {
+  DenseGrid<float> g = wall_grid();
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 40; ++j) g.at(CellIndex(10, j, k)) = 3.0f;  // a full wall in front
+  const CellColours cc = project_colours(g, two_views(), ColourOptions{});
+  for (std::size_t n = 0; n < cc.cells.size(); ++n)
+    if (cc.spec.cell_of_linear(cc.cells[n]).x() == kWallI) {
+      EXPECT_EQ(cc.stats[n].count, 0u);
+    }
+}
+
+TEST(ColourProjection, ZBufferAgreesWithTheRayWalkReference) {
+  DenseGrid<float> g = wall_grid();
+  for (int k = 6; k < 10; ++k)
+    for (int j = 12; j < 20; ++j) g.at(CellIndex(22, j, k)) = 3.0f;  // an occluder casting gaps
+  ColourOptions o;
+  o.pixel_stride = 2;
+  const auto views = two_views();
+  const CellColours fast = project_colours(g, views, o);
+  const CellColours ref = project_colours_reference(g, views, o);
+  ASSERT_EQ(fast.cells, ref.cells);
+  EXPECT_EQ(fast.rays, ref.rays);
+  EXPECT_NEAR(double(fast.rays_hit), double(ref.rays_hit), 0.002 * ref.rays_hit);
+  std::size_t both = 0, same_count = 0;
+  for (std::size_t n = 0; n < ref.cells.size(); ++n) {
+    if (ref.stats[n].count == 0 && fast.stats[n].count == 0) continue;
+    ++both;
+    if (ref.stats[n].count == fast.stats[n].count) ++same_count;
+  }
+  EXPECT_GT(double(same_count) / both, 0.99);
+  EXPECT_NEAR(score_colours(fast).mean_variance, score_colours(ref).mean_variance,
+              0.02 * score_colours(ref).mean_variance + 0.5);
+}
+
+TEST(ColourProjection, RunsAreDeterministic) {
+  const DenseGrid<float> g = wall_grid();
+  const auto views = two_views();
+  const CellColours a = project_colours(g, views, ColourOptions{});
+  const CellColours b = project_colours(g, views, ColourOptions{});
+  ASSERT_EQ(a.cells, b.cells);
+  for (std::size_t n = 0; n < a.cells.size(); ++n) {
+    EXPECT_EQ(a.stats[n].count, b.stats[n].count);
+    EXPECT_EQ(a.stats[n].m2, b.stats[n].m2);
+  }
+}
+
+TEST(ColourProjection, SparseCompanionRoundTrips) {
+  const CellColours cc = project_colours(wall_grid(), two_views(), ColourOptions{});
+  const io::SparseColours sc = to_sparse_colours(cc);
+  ASSERT_FALSE(sc.cells.empty());
+  EXPECT_EQ(sc.cells.size(), score_colours(cc).cells_painted);
+  test::TempDir dir;
+  io::write_colours(dir.file("map.colour.evc"), sc);
+  const io::SparseColours back = io::read_colours(dir.file("map.colour.evc"));
+  EXPECT_EQ(back.cells, sc.cells);
+  EXPECT_EQ(back.rgb, sc.rgb);
+  EXPECT_EQ(back.variance, sc.variance);
+}
+
+TEST(ColourProjection, RejectsBadInput) {
+  const DenseGrid<float> g = wall_grid();
+  auto views = two_views();
+  views[1].image = ImageU8(10, 10, 3);
+  EXPECT_THROW((void)project_colours(g, views, ColourOptions{}), ShapeError);
+  ColourOptions o;
+  o.pixel_stride = 0;
+  EXPECT_THROW((void)project_colours(g, two_views(), o), InputError);
+  o = ColourOptions{};
+  o.max_range_m = 0.0;
+  EXPECT_THROW((void)project_colours_reference(g, two_views(), o), InputError);
+}
+
+TEST(ColourSources, UnknownViewIdIsNamed) {
+  io::Dataset ds;
+  ds.root = "/nowhere";
+  ds.rig.cameras.resize(1);
+  io::ViewRecord v;
+  v.id = "v000";
+  v.plain = {"plain/v000_cam0.png"};
+  ds.views.push_back(v);
+  ColourSourceSelection sel;
+  sel.view_ids = {"v999"};
+  try {
+    (void)load_colour_sources(ds, sel);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("v999"), std::string::npos);
+  }
+  sel.view_ids = {"v000"};
+  EXPECT_THROW((void)load_colour_sources(ds, sel), IoError);  // the image does not exist
+}
+
+}  // namespace
+}  // namespace evg::mapper

@@ -1,0 +1,97 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "evg/core/error.hpp"
+#include "evg/evidence/probability.hpp"
+
+namespace evg::mapper {
+namespace {
+
+// A curve of n hypotheses 0.5 m .. 5 m with chance costs around 300 and noise.
+RangedFeature noisy_curve(std::size_t n, unsigned seed) {
+  RangedFeature f;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> chance(150.0f, 450.0f);
+  for (std::size_t k = 0; k < n; ++k) {
+    f.ranges.push_back(0.5f + 4.5f * float(k) / float(n - 1));
+    f.costs.push_back(chance(rng));
+  }
+  f.best = 0;
+  return f;
+}
+
+double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
+TEST(ProbabilityCurve, CleanDipGivesThePeakThere) {
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    RangedFeature f = noisy_curve(120, seed);
+    const std::size_t dip = 10 + seed * 5;
+    f.costs[dip] = 3.0f;
+    f.costs[dip - 1] = f.costs[dip + 1] = 40.0f;
+    const auto p = range_probabilities(f, SensorModel());
+    EXPECT_EQ(std::size_t(std::max_element(p.begin(), p.end()) - p.begin()), dip);
+    EXPECT_GT(p[dip], 0.99);
+    EXPECT_NEAR(sum(p), 1.0, 1e-9);
+  }
+}
+
+TEST(ProbabilityCurve, FlatCurveGivesThePrior) {
+  RangedFeature f = noisy_curve(50, 3);
+  std::fill(f.costs.begin(), f.costs.end(), 80.0f);
+  const SensorModel m;
+  const auto p = range_probabilities(f, m);
+  const auto prior = default_prior(50, m);
+  for (std::size_t k = 0; k < p.size(); ++k) EXPECT_NEAR(p[k], prior[k], 1e-12);
+  EXPECT_GT(prior.back(), prior.front());  // slightly favours far
+  EXPECT_NEAR(prior.back() / prior.front(), 1.0 + m.prior_far_bias, 1e-12);
+}
+
+TEST(ProbabilityCurve, ProbabilitiesSumToOneAndFollowTheGivenPrior) {
+  RangedFeature f = noisy_curve(80, 9);
+  std::vector<double> prior(80, 1.0);
+  prior[20] = 1e6;  // an informed prior overrides a weak curve
+  const auto p = range_probabilities(f, SensorModel(), prior);
+  EXPECT_NEAR(sum(p), 1.0, 1e-9);
+  for (double v : p) EXPECT_GE(v, 0.0);
+  // Same curve, flat prior: the posterior follows G / H only.
+  const auto flat = range_probabilities(f, SensorModel(), std::vector<double>(80, 1.0));
+  EXPECT_GT(p[20], flat[20]);
+}
+
+TEST(ProbabilityCurve, LargerNoiseSigmaSpreadsThePeak) {
+  RangedFeature f = noisy_curve(100, 4);
+  f.costs[50] = 2.0f;
+  f.costs[49] = 6.0f;
+  SensorModel sharp, broad;
+  broad.noise_sigma_grey = 4.0;
+  const auto ps = range_probabilities(f, sharp), pb = range_probabilities(f, broad);
+  EXPECT_GT(ps[50], pb[50]);
+  EXPECT_GT(pb[49], ps[49]);
+}
+
+TEST(ProbabilityCurve, NonFiniteCostsGetNoProbability) {
+  RangedFeature f = noisy_curve(30, 5);
+  f.costs[4] = std::numeric_limits<float>::infinity();
+  f.costs[5] = std::nanf("");
+  const auto p = range_probabilities(f, SensorModel());
+  EXPECT_EQ(p[4], 0.0);
+  EXPECT_EQ(p[5], 0.0);
+  EXPECT_NEAR(sum(p), 1.0, 1e-9);
+  std::fill(f.costs.begin(), f.costs.end(), std::numeric_limits<float>::infinity());
+  EXPECT_EQ(sum(range_probabilities(f, SensorModel())), 0.0);
+}
+
+TEST(ProbabilityCurve, MismatchedLengthsAreAShapeError) {
+  RangedFeature f = noisy_curve(30, 6);
+  f.ranges.pop_back();
+  EXPECT_THROW((void)range_probabilities(f, SensorModel()), ShapeError);
+  RangedFeature g = noisy_curve(30, 6);
+  EXPECT_THROW((void)range_probabilities(g, SensorModel(), std::vector<double>(3, 1.0)),
+               ShapeError);
+}
+
+}  // namespace
+}  // namespace evg::mapper

@@ -1,0 +1,2 @@
+evg_tests_per_file(mapper_export LIBS evg::export
+  FILES export_files_test.cpp)

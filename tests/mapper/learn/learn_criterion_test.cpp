@@ -1,0 +1,182 @@
+// Learning on an analytic scene: a wall of known colours, ranged by synthetic match curves
+// whose minimum sits at the true range, seen by a small trinocular rig from two places.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "evg/core/error.hpp"
+#include "evg/learn/learn.hpp"
+#include "evg/views/views.hpp"
+#include "evg/test/temp_dir.hpp"
+
+namespace evg::mapper {
+namespace {
+
+constexpr double kWallX = 1.5;  // the wall's front face; cells i = 30 of 0.05 m
+
+GridSpec scene_spec() {
+  GridSpec s;
+  s.dims = CellIndex(40, 40, 20);
+  s.cell_size = 0.05;
+  return s;
+}
+
+Rig small_rig() {
+  EquilateralRigParams p;
+  p.width = 96;
+  p.height = 72;
+  return make_equilateral_rig(p);
+}
+
+const std::vector<Pose>& rig_poses() {
+  static const std::vector<Pose> poses = {make_pose(Vec3(0.3, 1.0, 0.5), 0.0),
+                                          make_pose(Vec3(0.4, 0.8, 0.5), 0.25),
+                                          make_pose(Vec3(0.35, 1.2, 0.45), -0.25)};
+  return poses;
+}
+
+Rgb8 wall_colour(const Vec3& hit, const GridSpec& spec) {
+  const CellIndex c = spec.cell_of(hit);
+  return {Rgb8::value_type((c.y() * 37 + c.z() * 11) % 251),
+          Rgb8::value_type((c.y() * 13 + c.z() * 71) % 241), Rgb8::value_type(c.z() * 12)};
+}
+
+/// Ray from camera `cam` of view `v` through `pixel` to the wall: distance, or 0 if missed.
+double wall_distance(const Pose& T_world_camera, const CameraModel& m, const Vec2& pixel,
+                     Vec3* dir_world) {
+  *dir_world = T_world_camera.linear() * m.ray(pixel);
+  if (dir_world->x() <= 1e-6) return 0;
+  const double t = (kWallX - T_world_camera.translation().x()) / dir_world->x();
+  const Vec3 hit = T_world_camera.translation() + t * *dir_world;
+  return scene_spec().contains(scene_spec().cell_of(hit)) ? t : 0.0;
+}
+
+ViewRanges synthetic_ranges(const Rig& rig, std::size_t v, std::mt19937& rng) {
+  ViewRanges out;
+  out.view_id = "v" + std::to_string(v);
+  std::uniform_real_distribution<float> chance(60.0f, 400.0f);
+  for (std::size_t c = 0; c < rig.size(); ++c) {
+    const Pose T = rig.T_world_camera(rig_poses()[v], c);
+    for (int y = 4; y < 72; y += 6) {
+      for (int x = 4; x < 96; x += 6) {
+        RangedFeature f;
+        f.camera = int(c);
+        f.pixel = Vec2(x, y);
+        f.origin_world = T.translation();
+        const double d = wall_distance(T, rig.cameras[c].model, f.pixel, &f.direction_world);
+        if (d <= 0) continue;
+        for (int k = 0; k < 80; ++k) {
+          f.ranges.push_back(float(0.3 + 0.04 * k));
+          f.costs.push_back(chance(rng));
+        }
+        f.best = int(std::lround((d - 0.3) / 0.04));
+        if (f.best < 0 || f.best >= 80) continue;
+        f.ranges[f.best] = float(d);
+        f.costs[f.best] = 0.5f;
+        out.features.push_back(std::move(f));
+      }
+    }
+  }
+  return out;
+}
+
+ColourSource render_wall(const Rig& rig, std::size_t v, std::size_t c) {
+  ColourSource s;
+  s.view_id = "v" + std::to_string(v);
+  s.camera = rig.cameras[c].model;
+  s.T_world_camera = rig.T_world_camera(rig_poses()[v], c);
+  s.image = ImageU8(s.camera.width, s.camera.height, 3, 0);
+  for (int y = 0; y < s.camera.height; ++y) {
+    for (int x = 0; x < s.camera.width; ++x) {
+      Vec3 dir;
+      const double d = wall_distance(s.T_world_camera, s.camera, Vec2(x, y), &dir);
+      if (d <= 0) continue;
+      const Rgb8 rgb = wall_colour(s.T_world_camera.translation() + d * dir, scene_spec());
+      for (int ch = 0; ch < 3; ++ch) s.image.at(x, y, ch) = rgb[ch];
+    }
+  }
+  return s;
+}
+
+const LearnData& scene() {
+  static const LearnData data = [] {
+    LearnData d;
+    d.spec = scene_spec();
+    d.rig = small_rig();
+    std::mt19937 rng(11);
+    for (std::size_t v = 0; v < rig_poses().size(); ++v) {
+      d.ranges.push_back(synthetic_ranges(d.rig, v, rng));
+      for (std::size_t c = 0; c < d.rig.size(); ++c) d.sources.push_back(render_wall(d.rig, v, c));
+    }
+    return d;
+  }();
+  return data;
+}
+
+LearnOptions quick_options() {
+  LearnOptions o;
+  o.parameters = learned_parameters_by_name({"occupied_weight", "empty_weight"});
+  o.max_evals = 8;
+  o.pixel_stride = 1;
+  o.prior_probe = false;
+  return o;
+}
+
+TEST(LearnCriterion, AModelThatMapsNothingScoresWorse) {
+  const LearnOptions o = quick_options();
+  const Criterion good = evaluate_criterion(scene(), SensorModel{}, o);
+  SensorModel blind;
+  blind.occupied_weight = 0.0;  // no occupied evidence: the lean grid is empty
+  const Criterion bad = evaluate_criterion(scene(), blind, o);
+  EXPECT_LT(good.miss_fraction, 0.6);  // the default model's cautious carving leaves gaps
+  EXPECT_GT(bad.miss_fraction, good.miss_fraction);
+  EXPECT_GT(bad.score, good.score);
+}
+
+TEST(LearnOptions, RejectBadValuesByName) {
+  LearnOptions o;
+  o.algorithm = "newton";
+  EXPECT_THROW(o.validate(), InputError);
+  EXPECT_THROW((void)learned_parameters_by_name({"warp_factor"}), InputError);
+  EXPECT_EQ(learned_parameters_by_name({"cell_clamp"}).size(), 1u);  // outside the default set
+}
+
+TEST(Learn, ImprovesABadStartAndResumesExactly) {
+  SensorModel bad;
+  bad.occupied_weight = 0.35;
+  bad.empty_weight = 1.9;
+  test::TempDir tmp;
+  const std::string cp = tmp.file("cp.json");
+  LearnOptions o = quick_options();
+  o.max_evals = 4;
+  const LearnResult part = learn_sensor_model(scene(), bad, o, cp, false);
+  ASSERT_EQ(part.history.size(), 4u);
+  EXPECT_EQ(read_learn_checkpoint(cp, o.parameters).size(), 4u);
+  o.max_evals = 9;
+  const LearnResult resumed = learn_sensor_model(scene(), bad, o, cp, true);
+  const LearnResult fresh = learn_sensor_model(scene(), bad, o, "", false);
+  EXPECT_EQ(resumed.resumed, 4u);
+  ASSERT_EQ(resumed.history.size(), fresh.history.size());
+  for (std::size_t i = 0; i < fresh.history.size(); ++i) {
+    EXPECT_EQ(resumed.history[i].values, fresh.history[i].values);
+    EXPECT_DOUBLE_EQ(resumed.history[i].criterion.score, fresh.history[i].criterion.score);
+  }
+  EXPECT_LT(fresh.best_evaluation.criterion.score, fresh.history[0].criterion.score);
+  EXPECT_EQ(fresh.best.occupied_weight, fresh.best_evaluation.values[0]);
+  const ImageU8 plot = plot_learning_curve(fresh.history);
+  EXPECT_EQ(plot.width, 640);
+}
+
+TEST(LearnCheckpoint, RejectsOtherParametersAndCorruptFiles) {
+  test::TempDir tmp;
+  const auto params = learned_parameters_by_name({"occupied_weight"});
+  write_learn_checkpoint(tmp.file("cp.json"), params, {{{1.0}, Criterion{}}});
+  EXPECT_EQ(read_learn_checkpoint(tmp.file("cp.json"), params).size(), 1u);
+  EXPECT_THROW((void)read_learn_checkpoint(tmp.file("cp.json"),
+                                           learned_parameters_by_name({"empty_weight"})),
+               InputError);
+  EXPECT_THROW((void)read_learn_checkpoint(tmp.file("missing.json"), params), IoError);
+}
+
+}  // namespace
+}  // namespace evg::mapper
