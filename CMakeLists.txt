@@ -33,6 +33,8 @@ if(EVG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
+evg_write_dependencies(${PROJECT_BINARY_DIR}/evg_dependencies.tsv evgrid)
+
 if(EVG_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

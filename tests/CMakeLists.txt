@@ -28,3 +28,12 @@ add_subdirectory(support)
 foreach(dir core sim mapper metrics apps)
   add_subdirectory(${dir})
 endforeach()
+
+# The dependency rule of docs/architecture.md, checked against what CMake links and what each
+# library's sources include; the self-test plants violations and expects each one found.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Architecture.DependenciesFollowTheTable
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-architecture
+                 --deps ${PROJECT_BINARY_DIR}/evg_dependencies.tsv --root ${PROJECT_SOURCE_DIR})
+add_test(NAME Architecture.CheckerFindsPlantedViolations
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-architecture --self-test)
