@@ -10,5 +10,6 @@ if(EVG_BUILD_BENCHMARKS)
   add_executable(bench_metrics bench/score_bench.cpp)
   target_link_libraries(bench_metrics PRIVATE evg::warnings evg::metrics TBB::tbb
                         benchmark::benchmark_main)
+  evg_sees_internals(bench_metrics metrics)
   set_target_properties(bench_metrics PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()

@@ -18,6 +18,7 @@ if(EVG_BUILD_BENCHMARKS)
   add_executable(bench_sim bench/render_bench.cpp bench/scene_bench.cpp bench/truth_bench.cpp)
   target_link_libraries(bench_sim PRIVATE evg::warnings evg::sim embree TBB::tbb
                         benchmark::benchmark_main)
+  evg_sees_internals(bench_sim sim)
   target_compile_definitions(bench_sim PRIVATE EVG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(bench_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()

@@ -6,6 +6,7 @@
 #include "evg/colour/colour.hpp"
 #include "evg/views/panorama.hpp"
 #include "evg/views/plan_view.hpp"
+#include "colour_detail.hpp"
 
 namespace {
 

@@ -8,6 +8,7 @@
 #include "evg/evidence/evidence.hpp"
 #include "evg/map/map_builder.hpp"
 #include "evg/evidence/probability.hpp"
+#include "evidence_reference.hpp"
 
 namespace evg::mapper {
 namespace {

@@ -8,6 +8,7 @@
 #include "matcher_kernel.hpp"
 #include "evg/stereo/stereo.hpp"
 #include "evg/testing/stereo_synthetic.hpp"
+#include "matcher_reference.hpp"
 
 namespace {
 

@@ -6,6 +6,7 @@
 
 #include "evg/metrics/distance_transform.hpp"
 #include "evg/metrics/grid_score.hpp"
+#include "distance_transform_reference.hpp"
 
 namespace {
 

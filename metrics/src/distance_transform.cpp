@@ -1,4 +1,5 @@
 #include "evg/metrics/distance_transform.hpp"
+#include "distance_transform_reference.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -12,6 +12,7 @@
 #include "evg/sim/scene.hpp"
 #include "evg/sim/traverse.hpp"
 #include "evg/sim/truth.hpp"
+#include "truth_detail.hpp"
 
 namespace {
 

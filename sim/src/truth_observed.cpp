@@ -14,6 +14,7 @@
 #include "evg/core/error.hpp"
 #include "evg/core/grid_walk.hpp"
 #include "evg/sim/truth.hpp"
+#include "truth_detail.hpp"
 
 namespace evg::sim {
 namespace {

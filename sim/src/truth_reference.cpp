@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "evg/sim/truth.hpp"
+#include "truth_detail.hpp"
 
 namespace evg::sim {
 namespace {

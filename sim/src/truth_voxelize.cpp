@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "evg/sim/truth.hpp"
+#include "truth_detail.hpp"
 
 namespace evg::sim {
 namespace {

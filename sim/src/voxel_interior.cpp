@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "evg/sim/truth.hpp"
+#include "truth_detail.hpp"
 
 namespace evg::sim::truth_detail {
 namespace {

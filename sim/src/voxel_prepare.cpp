@@ -5,6 +5,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/sim/truth.hpp"
+#include "truth_detail.hpp"
 
 namespace evg::sim {
 namespace truth_detail {

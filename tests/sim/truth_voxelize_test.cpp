@@ -11,6 +11,7 @@
 #include "evg/core/error.hpp"
 #include "evg/sim/scene.hpp"
 #include "evg/sim/truth.hpp"
+#include "truth_detail.hpp"
 
 namespace evg::sim {
 namespace {

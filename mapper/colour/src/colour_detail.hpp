@@ -49,3 +49,12 @@ class CellSlots {
 };
 
 }  // namespace evg::mapper::detail
+
+namespace evg::mapper {
+
+/// Reference: walks each sampled pixel's ray through the grid to its first opaque cell.
+[[nodiscard]] CellColours project_colours_reference(const DenseGrid<float>& log_odds,
+                                                    const std::vector<ColourSource>& sources,
+                                                    const ColourOptions& options);
+
+}  // namespace evg::mapper

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "evg/core/error.hpp"
+#include "evidence_reference.hpp"
 
 namespace evg::mapper {
 namespace {

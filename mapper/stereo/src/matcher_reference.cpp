@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "evg/stereo/matcher.hpp"
+#include "matcher_reference.hpp"
 #include "matcher_tracks.hpp"
 
 namespace evg::mapper {

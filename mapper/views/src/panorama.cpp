@@ -12,6 +12,7 @@
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/image_io.hpp"
 #include "evg/colour/colour_bricks.hpp"
+#include "panorama_reference.hpp"
 
 namespace evg::mapper {
 namespace {

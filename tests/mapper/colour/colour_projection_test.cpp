@@ -9,6 +9,7 @@
 #include "evg/io/grid_io.hpp"
 #include "evg/colour/colour.hpp"
 #include "evg/test/temp_dir.hpp"
+#include "colour_detail.hpp"
 
 namespace evg::mapper {
 namespace {

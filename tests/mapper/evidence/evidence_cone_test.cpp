@@ -6,6 +6,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/evidence/evidence.hpp"
+#include "evidence_reference.hpp"
 
 namespace evg::mapper {
 namespace {

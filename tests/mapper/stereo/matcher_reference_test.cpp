@@ -10,6 +10,7 @@
 #include "matcher_tracks.hpp"
 #include "evg/stereo/stereo.hpp"
 #include "evg/testing/stereo_synthetic.hpp"
+#include "matcher_reference.hpp"
 
 namespace evg::mapper {
 namespace {

@@ -11,6 +11,7 @@
 #include "evg/views/panorama.hpp"
 #include "evg/views/plan_view.hpp"
 #include "evg/test/temp_dir.hpp"
+#include "panorama_reference.hpp"
 
 namespace evg::mapper {
 namespace {

@@ -26,8 +26,4 @@ struct FeatureTest {
 [[nodiscard]] DenseGrid<float> squared_distance_transform(const DenseGrid<std::uint8_t>& grid,
                                                           FeatureTest is_feature);
 
-/// Brute force: the minimum over all features, per cell. O(cells x features): tests only.
-[[nodiscard]] DenseGrid<float> squared_distance_transform_reference(
-    const DenseGrid<std::uint8_t>& grid, FeatureTest is_feature);
-
 }  // namespace evg::metrics

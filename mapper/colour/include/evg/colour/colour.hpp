@@ -87,11 +87,6 @@ struct CellColours {
                                           const ColourOptions& options,
                                           const ProgressFn& progress = {});
 
-/// Reference: walks each sampled pixel's ray through the grid to its first opaque cell.
-[[nodiscard]] CellColours project_colours_reference(const DenseGrid<float>& log_odds,
-                                                    const std::vector<ColourSource>& sources,
-                                                    const ColourOptions& options);
-
 struct ColourScore {
   double mean_variance = 0.0;     ///< average over scored cells of their variance [grey levels^2]
   std::size_t cells_scored = 0;   ///< cells painted by at least two images

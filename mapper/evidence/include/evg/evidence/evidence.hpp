@@ -86,10 +86,6 @@ struct CellEvidence {
 /// Appends the cone's nonzero cells to `out` (each cell once). Fast kernel.
 void rasterise_cone(const EvidenceRay& ray, const SensorModel& model, const GridSpec& spec,
                     std::vector<CellEvidence>& out);
-/// Same cells and values (within the backbone table's linear interpolation error, below 1%
-/// of the peak), from plain loops over the cone's bounding box and the analytic backbone.
-void rasterise_cone_reference(const EvidenceRay& ray, const SensorModel& model,
-                              const GridSpec& spec, std::vector<CellEvidence>& out);
 
 /// Occupied support is counted in steps of 1 / kSupportSteps log-odds, saturating at 255 steps.
 inline constexpr double kSupportSteps = 16.0;

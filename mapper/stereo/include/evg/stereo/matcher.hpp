@@ -1,8 +1,8 @@
 #pragma once
 // Trinocular matching: SSD of round colour windows with a clipped mean-difference term, stepped
 // along the interest camera's ray, with a fine search around the nominal track in every other
-// camera. match_features() is the fast kernel; match_feature_reference() the plain loops that
-// tests compare it against.
+// camera. match_features() is the fast kernel (tested against the plain loops of the private
+// matcher_reference.hpp).
 #include <vector>
 
 #include "evg/core/rig.hpp"
@@ -63,9 +63,5 @@ struct MatchSetup {
 [[nodiscard]] std::vector<RangedFeature> match_features(const MatchView& view,
                                                         const MatchSetup& setup,
                                                         const std::vector<InterestPoint>& points);
-
-/// The same curve for one point by straightforward loops in double precision.
-[[nodiscard]] RangedFeature match_feature_reference(const MatchView& view, const MatchSetup& setup,
-                                                    const InterestPoint& point);
 
 }  // namespace evg::mapper

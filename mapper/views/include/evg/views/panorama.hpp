@@ -25,9 +25,6 @@ struct PanoramaOptions {
 /// row r at height tan(vfov/2) (1 - 2 (r + 0.5) / height) on the unit cylinder.
 [[nodiscard]] ImageU8 render_panorama(const ColouredGrid& grid, const Standpoint& at,
                                       const PanoramaOptions& options);
-/// Reference: each pixel's ray walked cell by cell (tests hold render_panorama to it).
-[[nodiscard]] ImageU8 render_panorama_reference(const ColouredGrid& grid, const Standpoint& at,
-                                                const PanoramaOptions& options);
 
 struct RunthroughResult {
   std::vector<std::string> frames;  ///< PNG paths, in order
