@@ -1,4 +1,4 @@
-// The shipped default hallway: loads, matches the seed's data set, fits the grid.
+// The shipped default hallway: loads, matches the Moravec report's data set, fits the grid.
 #include <gtest/gtest.h>
 
 #include "evg/sim/scene.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // A simulated camera's response to linear irradiance: slight asymmetric lens blur, per-channel
-// gamma c' = 1 - (1 - c)^gamma (the seed's colour-response model), sensor noise, 8-bit
+// gamma c' = 1 - (1 - c)^gamma (the Moravec report's colour-response model), sensor noise, 8-bit
 // quantisation. Each stage is off at its neutral value (sigma 0, gamma 1).
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The rig's textured-light projector (the seed's "laser light mottler"): a fixed, seeded
+// The rig's textured-light projector (the Moravec report's "laser light mottler"): a fixed, seeded
 // mottled pattern cast through a pinhole from the projector's optical frame (x right, y down,
 // z forward), so that blank walls carry texture for stereo in the textured images.
 #include <cstdint>

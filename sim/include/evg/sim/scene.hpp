@@ -9,7 +9,7 @@
 
 namespace evg::sim {
 
-/// The seed's traverse: stops along a line, several compass headings at each.
+/// The Moravec report's traverse: stops along a line, several compass headings at each.
 struct TraverseParams {
   Vec3 start{0.3, 1.0, 0.0};   ///< first stop, world [m] (z ignored: rig height below)
   double direction_rad = 0.0;  ///< direction of travel (yaw) [rad]

@@ -11,7 +11,7 @@
 
 namespace evg::sim {
 
-/// Surface patterns; the ones that matter to stereo come from the seed's hallway.
+/// Surface patterns; the ones that matter to stereo come from the Moravec report's hallway.
 enum class Pattern {
   kPaint,      ///< plain colour: blank painted wall (no texture for stereo without the projector)
   kCarpet,     ///< grey-noise carpet: fine random speckle

@@ -22,7 +22,7 @@ struct Rig {
   }
 };
 
-/// Parameters of the seed's trinocular head: three parallel cameras at the corners of an
+/// Parameters of the Moravec report's trinocular head: three parallel cameras at the corners of an
 /// equilateral triangle in the rig's y-z plane (two below, one above), all looking along +x.
 struct EquilateralRigParams {
   double baseline_m = 0.12;        ///< side of the triangle [m]

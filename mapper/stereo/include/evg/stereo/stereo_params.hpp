@@ -1,5 +1,5 @@
 #pragma once
-// Parameters of the trinocular stereo front end (docs/stereo.md). Defaults follow the seed.
+// Parameters of the trinocular stereo front end (docs/stereo.md). Defaults follow the Moravec report.
 #include <string>
 #include <vector>
 
