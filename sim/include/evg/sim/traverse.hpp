@@ -1,5 +1,6 @@
 #pragma once
-// The run's view plan: the Moravec report's traverse (stops x compass headings) plus overhead triplets.
+// The run's view plan: the Moravec report's traverse (stops x compass headings) plus overhead
+// triplets.
 #include <string>
 #include <vector>
 

@@ -1,5 +1,6 @@
 #pragma once
-// Learning the sensor model by colour variance (the Moravec report's criterion, with Two Thresholds):
+// Learning the sensor model by colour variance (the Moravec report's criterion, with Two
+// Thresholds):
 // map the learning views with a candidate model, colour the lean (upper-threshold) grid from
 // the ground and overhead images and the fat (lower-threshold) grid from the ground images
 // only, and minimise the average of their colour variances plus penalties for seen cells left

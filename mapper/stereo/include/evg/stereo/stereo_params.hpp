@@ -1,5 +1,6 @@
 #pragma once
-// Parameters of the trinocular stereo front end (docs/stereo.md). Defaults follow the Moravec report.
+// Parameters of the trinocular stereo front end (docs/stereo.md). Defaults follow the Moravec
+// report.
 #include <string>
 #include <vector>
 
