@@ -1,6 +1,6 @@
 # The one `evgrid` command line: one cmd_*.cpp per subcommand, each registering itself.
 add_executable(evgrid
-  evgrid/main.cpp evgrid/command.cpp evgrid/terminal.cpp
+  evgrid/main.cpp evgrid/command.cpp evgrid/terminal.cpp evgrid/output_guard.cpp
   evgrid/cmd_simulate.cpp evgrid/cmd_calibrate.cpp evgrid/cmd_stereo.cpp evgrid/cmd_map.cpp
   evgrid/cmd_score.cpp evgrid/cmd_render.cpp evgrid/cmd_learn.cpp evgrid/cmd_export.cpp)
 target_link_libraries(evgrid PRIVATE evg::warnings evg::core evg::io evg::sim evg::stereo

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "output_guard.hpp"
 #include "evg/io/calibration_io.hpp"
 #include "evg/calibrate/self_calibration.hpp"
 #include "terminal.hpp"
@@ -28,6 +29,7 @@ void print_corrections(const mapper::RigRefinement& r, const Rig& rig) {
 }
 
 void run_calibrate(const CalibrateArgs& a) {
+  refuse_outputs_over_inputs({{"--out", a.out}}, {{"dataset", a.dataset_dir}});
   const io::Dataset dataset = io::read_dataset(a.dataset_dir);
   const mapper::SelfCalibration sc = mapper::self_calibrate(dataset, a.params, progress_printer());
   io::CalibrationFile file;

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/export/export.hpp"
@@ -20,6 +21,8 @@ struct ExportArgs {
 };
 
 void run_export(ExportArgs a) {
+  refuse_outputs_over_inputs({{"--ply", a.ply}, {"--bt", a.bt}, {"--plan", a.plan}},
+                             {{"grid", a.grid_path}, {"--colours", a.colours}});
   if (a.ply.empty() && a.bt.empty() && a.plan.empty())
     throw InputError("", 0, "--ply/--bt/--plan", "name at least one output");
   a.options.bt_free_cells = !a.no_free;

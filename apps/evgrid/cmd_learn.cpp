@@ -8,6 +8,7 @@
 
 #include "calibration_option.hpp"
 #include "command.hpp"
+#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
 #include "evg/learn/learn.hpp"
@@ -106,6 +107,15 @@ void print_evaluation(const mapper::LearnEvaluation& e, std::size_t i, bool resu
 }
 
 void run_learn(const LearnArgs& a) {
+  refuse_outputs_over_inputs(
+      {{"--out", a.out},
+       {"--checkpoint", a.checkpoint.empty() ? beside(a.out, ".checkpoint.json") : a.checkpoint},
+       {"--ranges", a.ranges.empty() ? beside(a.out, ".ranges") : a.ranges},
+       {"--curve", a.curve.empty() ? beside(a.out, ".curve.png") : a.curve}},
+      {{"dataset", a.dataset_dir},
+       {"--calibration", a.calibration},
+       {"--start", a.start_model},
+       {"--stereo-ranges", a.stereo_ranges}});
   const mapper::LearnOptions options = learn_options(a);
   const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration);
   const std::vector<std::size_t> views =

@@ -7,6 +7,7 @@
 
 #include "calibration_option.hpp"
 #include "command.hpp"
+#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/map/map_builder.hpp"
@@ -72,6 +73,11 @@ mapper::MapStats map_from_ranges(const MapArgs& a, const io::Dataset& dataset,
 }
 
 void run_map(const MapArgs& a) {
+  refuse_outputs_over_inputs({{"--out", a.out}, {"--save-model", a.save_model}},
+                             {{"dataset", a.dataset_dir},
+                              {"--calibration", a.calibration},
+                              {"--model", a.model_path},
+                              {"--ranges", a.ranges}});
   const io::Dataset dataset = read_dataset_calibrated(a.dataset_dir, a.calibration);
   const mapper::SensorModel model =
       a.model_path.empty() ? mapper::SensorModel() : mapper::load_sensor_model(a.model_path);

@@ -6,6 +6,7 @@
 
 #include "calibration_option.hpp"
 #include "command.hpp"
+#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/io/image_io.hpp"
@@ -70,6 +71,14 @@ double height_of(const std::string& name, const mapper::ViewHeights& h) {
 }
 
 void run_render(const RenderArgs& a) {
+  refuse_outputs_over_inputs({{"--colours-out", a.colours_out},
+                              {"--out-dir", a.out_dir},
+                              {"--runthrough", a.runthrough_dir},
+                              {"--plan", a.plan_out}},
+                             {{"grid", a.grid_path},
+                              {"--dataset", a.dataset_dir},
+                              {"--calibration", a.calibration},
+                              {"--colours", a.colours_path}});
   const DenseGrid<float> grid = io::read_grid_f32(a.grid_path);
   const io::SparseColours colours = colours_for(a, grid);
   const mapper::ColouredGrid coloured(grid, colours, a.threshold);

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/ranges_io.hpp"
 #include "evg/metrics/baseline.hpp"
@@ -105,6 +106,11 @@ void score_ranges(const ScoreOptions& o) {
 }
 
 void run(const ScoreOptions& o) {
+  refuse_outputs_over_inputs({{"--json", o.json_out}, {"--pictures", o.pictures}},
+                             {{"GRID", o.grid},
+                              {"--truth", o.dataset},
+                              {"--ranges", o.ranges},
+                              {"--baseline", o.baseline}});
   if (!o.ranges.empty()) return score_ranges(o);
   if (o.grid.empty()) throw InputError("score", 0, "GRID", "give the evidence grid to score");
   score_grid(o);

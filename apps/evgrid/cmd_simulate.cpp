@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/sim/pose_noise.hpp"
 #include "evg/sim/scene.hpp"
@@ -25,6 +26,7 @@ struct SimulateArgs {
 };
 
 void run_simulate(const SimulateArgs& a) {
+  refuse_outputs_over_inputs({{"--out", a.out_dir}}, {{"scene", a.scene_path}});
   sim::SimulateOptions options;  // every input is checked before anything is written
   options.seed = a.seed;
   options.pose_noise = sim::parse_pose_noise(a.pose_noise);

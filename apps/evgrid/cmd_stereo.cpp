@@ -6,6 +6,7 @@
 
 #include "calibration_option.hpp"
 #include "command.hpp"
+#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
 #include "evg/map/map_builder.hpp"
@@ -60,6 +61,8 @@ void write_sector_picture(const mapper::StereoRanger& ranger, const io::Dataset&
 }
 
 void run_stereo(const StereoArgs& a) {
+  refuse_outputs_over_inputs({{"--out", a.out}, {"--sectors", a.sectors_png}},
+                             {{"dataset", a.dataset_dir}, {"--calibration", a.calibration}});
   const io::Dataset dataset = read_dataset_calibrated(a.dataset_dir, a.calibration);
   const mapper::StereoParams params = params_from(a);
   const std::vector<std::size_t> views =
