@@ -37,3 +37,12 @@ add_test(NAME Architecture.DependenciesFollowTheTable
                  --deps ${PROJECT_BINARY_DIR}/evg_dependencies.tsv --root ${PROJECT_SOURCE_DIR})
 add_test(NAME Architecture.CheckerFindsPlantedViolations
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-architecture --self-test)
+
+# Every figure of the docs has a reproduction (scripts/reproduce); the quick configuration of
+# all of them runs here, so that none rots. It checks that each runs, not what it measures.
+add_test(NAME Reproduce.QuickConfigurationOfEveryTable
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/reproduce --quick --fresh
+                 --out ${PROJECT_BINARY_DIR}/reproduce-quick)
+set_tests_properties(Reproduce.QuickConfigurationOfEveryTable PROPERTIES
+                     ENVIRONMENT "EVG_BIN=$<TARGET_FILE:evgrid>;EVG_BENCH_DIR=${PROJECT_BINARY_DIR}/bin"
+                     TIMEOUT 900)
