@@ -38,10 +38,10 @@ void refuse_outputs_over_inputs(const std::vector<NamedPath>& outputs,
     for (const NamedPath& in : inputs) {
       if (in.path.empty()) continue;
       const fs::path i = resolved(in.path);
-      const char* clash = o == i            ? "is the input"
-                          : within(o, i)    ? "lies inside the input"
-                          : within(i, o)    ? "contains the input"
-                                            : nullptr;
+      const char* clash = o == i         ? "is the input"
+                          : within(o, i) ? "lies inside the input"
+                          : within(i, o) ? "contains the input"
+                                         : nullptr;
       if (clash)
         throw InputError(out.path, 0, out.key,
                          std::string(clash) + " " + in.path + " (" + in.key +

@@ -100,8 +100,8 @@ TEST(OutputGuard, CalibrateIntoTheDataSetIsRefused) {
   TempDir tmp;
   const std::string json = tmp.file("q/dataset.json");
   write(json, "{}");
-  expect_refused("calibrate " + tmp.file("q") + " --out " + tmp.file("q/calibration.json"),
-                 "--out", {json}, tmp);
+  expect_refused("calibrate " + tmp.file("q") + " --out " + tmp.file("q/calibration.json"), "--out",
+                 {json}, tmp);
 }
 
 TEST(OutputGuard, RenderPlanOverTheGridIsRefused) {
@@ -123,8 +123,8 @@ TEST(OutputGuard, TwoOutputsOnOnePathAreRefused) {
   TempDir tmp;
   const std::string grid = tmp.file("m.evg");
   write(grid, "grid bytes");
-  const CliRun r = evgrid("export " + grid + " --ply " + tmp.file("x") + " --bt " + tmp.file("x"),
-                          tmp);
+  const CliRun r =
+      evgrid("export " + grid + " --ply " + tmp.file("x") + " --bt " + tmp.file("x"), tmp);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("is also the output --ply"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(tmp.file("x")));
