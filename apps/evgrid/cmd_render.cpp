@@ -70,11 +70,17 @@ double height_of(const std::string& name, const mapper::ViewHeights& h) {
   }
 }
 
+std::string panorama_path(const RenderArgs& a, std::size_t i) {
+  return a.out_dir + "/panorama_" + std::to_string(i) + ".png";
+}
+
 void run_render(const RenderArgs& a) {
-  refuse_outputs_over_inputs({{"--colours-out", a.colours_out},
-                              {"--out-dir", a.out_dir},
-                              {"--runthrough", a.runthrough_dir},
-                              {"--plan", a.plan_out}},
+  std::vector<NamedPath> outputs{{"--colours-out", a.colours_out},
+                                 {"--runthrough", a.runthrough_dir},
+                                 {"--plan", a.plan_out}};
+  for (std::size_t i = 0; i < a.panoramas.size(); ++i)  // --out-dir holds them beside others
+    outputs.push_back({"--out-dir", panorama_path(a, i)});
+  refuse_outputs_over_inputs(outputs,
                              {{"grid", a.grid_path},
                               {"--dataset", a.dataset_dir},
                               {"--calibration", a.calibration},
@@ -89,7 +95,7 @@ void run_render(const RenderArgs& a) {
   if (!a.panoramas.empty()) std::filesystem::create_directories(a.out_dir);
   for (std::size_t i = 0; i < a.panoramas.size(); ++i) {
     const mapper::Standpoint at = mapper::parse_standpoint(a.panoramas[i], "--panorama");
-    const std::string out = a.out_dir + "/panorama_" + std::to_string(i) + ".png";
+    const std::string out = panorama_path(a, i);
     io::write_png(out, mapper::render_panorama(coloured, at, po));
     std::printf("wrote %s (%s)\n", out.c_str(), a.panoramas[i].c_str());
   }

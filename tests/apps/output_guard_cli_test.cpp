@@ -140,4 +140,14 @@ TEST(OutputGuard, AnOutputBesideTheInputsRuns) {
   EXPECT_NE(r.output.find("m.evg"), std::string::npos) << r.output;
 }
 
+TEST(OutputGuard, RenderPanoramasBesideTheGridRun) {
+  TempDir tmp;  // --out-dir (default ".") holds the panoramas beside the inputs: not a clash
+  const std::string grid = tmp.file("m.evg");
+  write(grid, "not a grid");
+  const CliRun r =
+      evgrid("render " + grid + " --out-dir " + tmp.file("") + " --panorama 0,0,0,0", tmp);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.output.find("never overwrites"), std::string::npos) << r.output;
+}
+
 }  // namespace
