@@ -1,0 +1,422 @@
+// evgrid export-training from the outside, held to the truth: a quick hallway data set is
+// exported; the disparity is compared with f * B / Z of a depth image rendered afresh for the
+// rectified left camera (from the exported calib.txt and pose, not from the library), rows are
+// checked aligned by projecting the truth into the raw right camera and rectifying it with
+// OpenCV from the exported YAML, and every file is read back by OpenCV and yaml-cpp.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "evg/io/dataset.hpp"
+#include "evg/sim/render.hpp"
+#include "evg/sim/scene.hpp"
+#include "evg/test/cli_run.hpp"
+#include "evg/test/temp_dir.hpp"
+#include "evg/training/training.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using evg::test::CliRun;
+
+CliRun evgrid(const std::string& args, const evg::test::TempDir& tmp) {
+  return evg::test::run_cli(EVG_EVGRID, args, tmp);
+}
+
+struct Calib {
+  double f = 0, cx = 0, cy = 0, baseline_m = 0, doffs = -1;
+  int width = 0, height = 0, ndisp = 0;
+};
+
+Calib read_calib(const std::string& path) {
+  std::ifstream f(path);
+  std::map<std::string, std::string> kv;
+  std::string line;
+  while (std::getline(f, line)) {
+    const auto eq = line.find('=');
+    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  Calib c;
+  double zero = 0;
+  char ch = 0;
+  std::istringstream cam0(kv.at("cam0"));
+  cam0 >> ch >> c.f >> zero >> c.cx >> ch >> zero >> zero >> c.cy;
+  c.baseline_m = std::stod(kv.at("baseline")) / 1000.0;
+  c.doffs = std::stod(kv.at("doffs"));
+  c.width = std::stoi(kv.at("width"));
+  c.height = std::stoi(kv.at("height"));
+  c.ndisp = std::stoi(kv.at("ndisp"));
+  EXPECT_EQ(kv.at("cam0"), kv.at("cam1")) << path;
+  return c;
+}
+
+/// timestamp -> pose from a TUM file.
+std::map<long, evg::Pose> read_tum(const std::string& path) {
+  std::ifstream f(path);
+  std::map<long, evg::Pose> poses;
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    double t, x, y, z, qx, qy, qz, qw;
+    s >> t >> x >> y >> z >> qx >> qy >> qz >> qw;
+    EXPECT_TRUE(bool(s)) << path << ": " << line;
+    EXPECT_NEAR(qx * qx + qy * qy + qz * qz + qw * qw, 1.0, 1e-6) << path;
+    evg::Pose T = evg::Pose::Identity();
+    T.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+    T.translation() = evg::Vec3(x, y, z);
+    poses[std::lround(t)] = T;
+  }
+  return poses;
+}
+
+cv::Mat yaml_matrix(const YAML::Node& node) {
+  const int rows = node["rows"].as<int>(), cols = node["cols"].as<int>();
+  const auto data = node["data"].as<std::vector<double>>();
+  EXPECT_EQ(data.size(), std::size_t(rows * cols));
+  cv::Mat m(rows, cols, CV_64F);
+  for (int i = 0; i < rows * cols; ++i) m.at<double>(i / cols, i % cols) = data[i];
+  return m;
+}
+
+long view_index(const std::string& id) { return std::stol(id.substr(1)); }
+
+class ExportTraining : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    setenv("OPENCV_IO_ENABLE_OPENEXR", "1", 1);
+    tmp_ = new evg::test::TempDir;
+    CliRun r = evgrid("simulate " + scene_path() + " --out " + dataset() + " --quick --no-pictures",
+                      *tmp_);
+    ASSERT_EQ(r.status, 0) << r.output;
+    r = evgrid("export-training " + dataset() + " --out " + out() + " --format middlebury,kitti",
+               *tmp_);
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::printf("%s", r.output.c_str());
+  }
+  static void TearDownTestSuite() { delete tmp_; }
+  static std::string scene_path() { return std::string(EVG_SOURCE_DIR) + "/scenes/hallway.scene"; }
+  static std::string dataset() { return tmp_->file("ds"); }
+  static std::string out() { return tmp_->file("training"); }
+  static std::vector<std::string> pair_names() {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(out() + "/stereo")) names.push_back(e.path().filename());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+  static std::vector<std::string> view_ids(const std::string& pair) {
+    std::vector<std::string> ids;
+    for (const auto& e : fs::directory_iterator(out() + "/stereo/" + pair))
+      ids.push_back(e.path().filename());
+    std::sort(ids.begin(), ids.end());
+    return ids;
+  }
+  static evg::test::TempDir* tmp_;
+};
+evg::test::TempDir* ExportTraining::tmp_ = nullptr;
+
+TEST_F(ExportTraining, WritesEveryPairOfEveryGroundViewAndNothingHalfWritten) {
+  const evg::io::Dataset ds = evg::io::read_dataset(dataset());
+  std::size_t ground = 0;
+  for (const auto& v : ds.views) ground += v.kind == evg::io::ViewKind::kGround;
+  ASSERT_GT(ground, 0u);
+  EXPECT_EQ(pair_names(), (std::vector<std::string>{"cam0_cam1", "cam0_cam2", "cam2_cam1"}));
+  for (const auto& p : pair_names()) {
+    EXPECT_EQ(view_ids(p).size(), ground) << p;
+    EXPECT_EQ(read_tum(out() + "/poses/" + p + ".txt").size(), ground);
+    for (const char* f : {"im0.png", "im1.png", "im0_textured.png", "im1_textured.png",
+                          "disp0.pfm", "disp0_kitti.png", "calib.txt", "depth0.exr",
+                          "depth0_mm.png", "material0.png"})
+      EXPECT_TRUE(fs::exists(out() + "/stereo/" + p + "/" + view_ids(p).front() + "/" + f)) << f;
+  }
+  EXPECT_EQ(read_tum(out() + "/poses/rig.txt").size(), ground);
+  for (const auto& e : fs::directory_iterator(tmp_->path()))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+  std::ifstream readme(out() + "/README");
+  std::stringstream text;
+  text << readme.rdbuf();
+  for (const char* s : {"z-depth", "+inf", "0 = no value", "instance", "TUM", "T_world_rig"})
+    EXPECT_NE(text.str().find(s), std::string::npos) << s;
+}
+
+// The truth, independently: render the rectified left camera (exported intrinsics and pose)
+// with the same world and compare the exported disparity with f * B / Z at every pixel.
+TEST_F(ExportTraining, DisparityIsFocalTimesBaselineOverRenderedDepth) {
+  evg::sim::Scene scene = evg::sim::load_scene(scene_path());
+  evg::sim::make_quick(scene);
+  const evg::sim::Renderer renderer(scene.world);
+  // the world must be the data set's: the raw cam0 depth of the first view re-renders exactly
+  const evg::io::DatasetTruth truth = evg::io::read_truth(dataset());
+  {
+    const auto lin = renderer.render_linear(truth.rig.cameras[0].model,
+                                            truth.rig.T_world_camera(truth.views[0].T_world_rig, 0),
+                                            std::nullopt, scene.projector);
+    cv::Mat exr = cv::imread(out() + "/views/" + truth.views[0].id + "/cam0_depth.exr",
+                             cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(exr.empty());
+    double worst = 0;
+    for (int y = 0; y < exr.rows; ++y)
+      for (int x = 0; x < exr.cols; ++x)
+        worst = std::max(worst, double(std::abs(exr.at<float>(y, x) - lin.depth.at(x, y))));
+    ASSERT_LT(worst, 1e-4) << "the test's world is not the data set's";
+  }
+  std::size_t compared = 0, hits = 0, off = 0, value_on_miss = 0;
+  double worst = 0, sum = 0;
+  for (const auto& p : pair_names()) {
+    const auto poses = read_tum(out() + "/poses/" + p + ".txt");
+    for (const auto& id : view_ids(p)) {
+      const std::string dir = out() + "/stereo/" + p + "/" + id + "/";
+      const Calib c = read_calib(dir + "calib.txt");
+      EXPECT_EQ(c.doffs, 0.0);
+      evg::CameraModel m;
+      m.width = c.width;
+      m.height = c.height;
+      m.fx = m.fy = c.f;
+      m.cx = c.cx;
+      m.cy = c.cy;
+      m.k1 = m.k2 = 0;
+      const auto lin = renderer.render_linear(m, poses.at(view_index(id)), std::nullopt,
+                                              scene.projector);
+      const cv::Mat d = cv::imread(dir + "disp0.pfm", cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(d.type(), CV_32FC1) << dir;
+      ASSERT_EQ(d.cols, c.width);
+      for (int v = 0; v < d.rows; ++v) {
+        for (int u = 0; u < d.cols; ++u) {
+          const float disp = d.at<float>(v, u);
+          const float Z = lin.depth.at(u, v);
+          if (Z > 0) ++hits;
+          if (!std::isfinite(disp)) {
+            EXPECT_TRUE(std::isinf(disp) && disp > 0) << "no value must be +inf";
+            continue;
+          }
+          EXPECT_LE(disp, float(c.ndisp));
+          if (Z <= 0) {
+            ++value_on_miss;
+            continue;
+          }
+          const double err = std::abs(double(disp) - c.f * c.baseline_m / Z);
+          worst = std::max(worst, err);
+          sum += err;
+          off += err > 0.01;
+          ++compared;
+        }
+      }
+    }
+  }
+  std::printf("disparity vs f*B/Z of the rendered rectified camera: %zu pixels compared "
+              "(%.1f%% of the rendered hits), mean error %.2e px, max %.2e px, %zu over 0.01 px\n",
+              compared, 100.0 * double(compared) / double(hits), sum / double(compared), worst,
+              off);
+  EXPECT_GT(compared, hits / 2);
+  EXPECT_EQ(value_on_miss, 0u);
+  EXPECT_EQ(off, 0u) << "max error " << worst << " px";
+}
+
+// A truth point seen at (u, v) with disparity d lands, in the raw right camera rectified by
+// OpenCV with the exported YAML (K, D, R, P), at (u - d, v).
+TEST_F(ExportTraining, RowsAlignInTheRectifiedRightImageByOpenCV) {
+  double worst_y = 0, worst_x = 0;
+  std::size_t points = 0;
+  for (const auto& p : pair_names()) {
+    const std::string right = p.substr(p.find('_') + 1);
+    const YAML::Node y = YAML::LoadFile(out() + "/calibration/" + p + "/right.yaml");
+    const cv::Mat K = yaml_matrix(y["camera_matrix"]), D = yaml_matrix(y["distortion_coefficients"]),
+                  R = yaml_matrix(y["rectification_matrix"]), P = yaml_matrix(y["projection_matrix"]);
+    const auto rect_poses = read_tum(out() + "/poses/" + p + ".txt");
+    const auto right_poses = read_tum(out() + "/poses/" + right + ".txt");
+    for (const auto& id : view_ids(p)) {
+      const std::string dir = out() + "/stereo/" + p + "/" + id + "/";
+      const Calib c = read_calib(dir + "calib.txt");
+      const cv::Mat d = cv::imread(dir + "disp0.pfm", cv::IMREAD_UNCHANGED);
+      const evg::Pose T_right_rect = right_poses.at(view_index(id)).inverse() * rect_poses.at(view_index(id));
+      std::vector<cv::Point2d> raw, at;
+      for (int v = 0; v < d.rows; v += 2) {
+        for (int u = 0; u < d.cols; u += 2) {
+          const float disp = d.at<float>(v, u);
+          if (!std::isfinite(disp)) continue;
+          const double Z = c.f * c.baseline_m / disp;
+          const evg::Vec3 X = T_right_rect * evg::Vec3((u - c.cx) / c.f * Z, (v - c.cy) / c.f * Z, Z);
+          if (X.z() <= 0) continue;
+          std::vector<cv::Point3d> obj{{X.x(), X.y(), X.z()}};
+          std::vector<cv::Point2d> img;
+          cv::projectPoints(obj, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, img);
+          raw.push_back(img[0]);
+          at.emplace_back(u - disp, v);
+        }
+      }
+      std::vector<cv::Point2d> rect;
+      cv::undistortPoints(raw, rect, K, D, R, P,
+                          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
+      for (std::size_t i = 0; i < rect.size(); ++i) {
+        worst_y = std::max(worst_y, std::abs(rect[i].y - at[i].y));
+        worst_x = std::max(worst_x, std::abs(rect[i].x - at[i].x));
+      }
+      points += rect.size();
+    }
+  }
+  std::printf("rows: %zu truth points, max |y_right - y_left| %.2e px, max |x_right - (u - d)| "
+              "%.2e px\n", points, worst_y, worst_x);
+  ASSERT_GT(points, 1000u);
+  EXPECT_LT(worst_y, 0.5);
+  EXPECT_LT(worst_x, 0.01);
+}
+
+// OpenCV's own rectification from the exported YAML gives the exported images.
+TEST_F(ExportTraining, RectifiedImagesMatchOpenCVRemapOfTheRawOnes) {
+  for (const auto& p : pair_names()) {
+    const std::string left = p.substr(0, p.find('_')), right = p.substr(p.find('_') + 1);
+    const std::string id = view_ids(p).front();
+    for (int side = 0; side < 2; ++side) {
+      const YAML::Node y =
+          YAML::LoadFile(out() + "/calibration/" + p + (side ? "/right.yaml" : "/left.yaml"));
+      const cv::Mat K = yaml_matrix(y["camera_matrix"]), D = yaml_matrix(y["distortion_coefficients"]),
+                    R = yaml_matrix(y["rectification_matrix"]), P = yaml_matrix(y["projection_matrix"]);
+      const cv::Mat raw = cv::imread(out() + "/views/" + id + "/" + (side ? right : left) + ".png",
+                                     cv::IMREAD_UNCHANGED);
+      const cv::Mat mine = cv::imread(out() + "/stereo/" + p + "/" + id + (side ? "/im1.png" : "/im0.png"),
+                                      cv::IMREAD_UNCHANGED);
+      ASSERT_FALSE(raw.empty());
+      ASSERT_EQ(mine.size(), raw.size());
+      cv::Mat mapx, mapy, theirs;
+      cv::initUndistortRectifyMap(K, D, R, P, raw.size(), CV_32FC1, mapx, mapy);
+      cv::remap(raw, theirs, mapx, mapy, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+      double sum = 0;
+      std::size_t n = 0;
+      for (int v = 0; v < raw.rows; ++v)
+        for (int u = 0; u < raw.cols; ++u) {
+          const float x = mapx.at<float>(v, u), yy = mapy.at<float>(v, u);
+          if (x < 1 || yy < 1 || x > raw.cols - 2 || yy > raw.rows - 2) continue;
+          for (int ch = 0; ch < 3; ++ch)
+            sum += std::abs(int(mine.at<cv::Vec3b>(v, u)[ch]) - int(theirs.at<cv::Vec3b>(v, u)[ch]));
+          ++n;
+        }
+      ASSERT_GT(n, std::size_t(raw.total() / 2)) << p;
+      EXPECT_LT(sum / double(3 * n), 1.0) << p << " side " << side << ": mean grey-level difference";
+    }
+  }
+}
+
+TEST_F(ExportTraining, OpenCVReadsEveryImageAndTheEncodingsAgree) {
+  std::size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(out())) {
+    const std::string ext = e.path().extension();
+    if (ext != ".png" && ext != ".pfm" && ext != ".exr") continue;
+    const cv::Mat m = cv::imread(e.path(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(m.empty()) << e.path();
+    const std::string name = e.path().filename();
+    if (name.find("_mm.png") != std::string::npos || name == "disp0_kitti.png")
+      EXPECT_EQ(m.type(), CV_16UC1) << e.path();
+    if (ext == ".pfm" || ext == ".exr") EXPECT_EQ(m.type(), CV_32FC1) << e.path();
+    ++files;
+  }
+  EXPECT_GT(files, 50u);
+  for (const auto& p : pair_names()) {
+    const std::string dir = out() + "/stereo/" + p + "/" + view_ids(p).front() + "/";
+    const cv::Mat d = cv::imread(dir + "disp0.pfm", cv::IMREAD_UNCHANGED);
+    const cv::Mat k = cv::imread(dir + "disp0_kitti.png", cv::IMREAD_UNCHANGED);
+    const cv::Mat z = cv::imread(dir + "depth0.exr", cv::IMREAD_UNCHANGED);
+    const cv::Mat mm = cv::imread(dir + "depth0_mm.png", cv::IMREAD_UNCHANGED);
+    const Calib c = read_calib(dir + "calib.txt");
+    const evg::ImageF mine = evg::mapper::read_pfm(dir + "disp0.pfm");
+    for (int v = 0; v < d.rows; ++v)
+      for (int u = 0; u < d.cols; ++u) {
+        const float disp = d.at<float>(v, u);
+        ASSERT_EQ(std::isfinite(disp), std::isfinite(mine.at(u, v)));
+        if (!std::isfinite(disp)) {
+          EXPECT_EQ(k.at<std::uint16_t>(v, u), 0);
+          EXPECT_EQ(mm.at<std::uint16_t>(v, u), 0);
+          EXPECT_EQ(z.at<float>(v, u), 0.0f);
+          continue;
+        }
+        EXPECT_EQ(disp, mine.at(u, v));
+        EXPECT_NEAR(k.at<std::uint16_t>(v, u) / 256.0, disp, 0.5 / 256 + 1e-6);
+        EXPECT_NEAR(z.at<float>(v, u), c.f * c.baseline_m / disp, 1e-4);
+        EXPECT_NEAR(mm.at<std::uint16_t>(v, u), 1000.0 * z.at<float>(v, u), 0.5 + 1e-3);
+      }
+  }
+}
+
+TEST_F(ExportTraining, RosYamlParsesWithTheTrueCalibration) {
+  const evg::io::DatasetTruth truth = evg::io::read_truth(dataset());
+  auto check_keys = [](const YAML::Node& y, const std::string& where) {
+    for (const char* k : {"image_width", "image_height", "camera_name", "camera_matrix",
+                          "distortion_model", "distortion_coefficients", "rectification_matrix",
+                          "projection_matrix"})
+      EXPECT_TRUE(y[k]) << where << ": " << k;
+    EXPECT_EQ(y["distortion_model"].as<std::string>(), "plumb_bob") << where;
+    EXPECT_EQ(y["camera_matrix"]["rows"].as<int>(), 3);
+    EXPECT_EQ(y["projection_matrix"]["cols"].as<int>(), 4);
+    EXPECT_EQ(y["distortion_coefficients"]["cols"].as<int>(), 5);
+    const cv::Mat R = yaml_matrix(y["rectification_matrix"]);
+    EXPECT_LT(cv::norm(R * R.t() - cv::Mat::eye(3, 3, CV_64F)), 1e-9) << where;
+  };
+  for (const auto& cam : truth.rig.cameras) {
+    const std::string path = out() + "/calibration/" + cam.name + ".yaml";
+    const YAML::Node y = YAML::LoadFile(path);
+    check_keys(y, path);
+    EXPECT_EQ(y["camera_name"].as<std::string>(), cam.name);
+    EXPECT_EQ(y["image_width"].as<int>(), cam.model.width);
+    EXPECT_EQ(y["image_height"].as<int>(), cam.model.height);
+    const auto K = y["camera_matrix"]["data"].as<std::vector<double>>();
+    EXPECT_NEAR(K[0], cam.model.fx, 1e-9);
+    EXPECT_NEAR(K[2], cam.model.cx, 1e-9);
+    EXPECT_NEAR(K[5], cam.model.cy, 1e-9);
+    EXPECT_NEAR(y["distortion_coefficients"]["data"][0].as<double>(), cam.model.k1, 1e-12);
+  }
+  for (const auto& p : pair_names()) {
+    const YAML::Node l = YAML::LoadFile(out() + "/calibration/" + p + "/left.yaml");
+    const YAML::Node r = YAML::LoadFile(out() + "/calibration/" + p + "/right.yaml");
+    check_keys(l, p + "/left.yaml");
+    check_keys(r, p + "/right.yaml");
+    const Calib c = read_calib(out() + "/stereo/" + p + "/" + view_ids(p).front() + "/calib.txt");
+    const auto P = r["projection_matrix"]["data"].as<std::vector<double>>();
+    EXPECT_NEAR(P[0], c.f, 1e-6);
+    EXPECT_NEAR(P[3], -c.f * c.baseline_m, 1e-6) << p;
+    EXPECT_EQ(l["projection_matrix"]["data"][3].as<double>(), 0.0);
+  }
+}
+
+TEST_F(ExportTraining, RefusesAnOutputInsideTheDataSetNamingIt) {
+  for (const std::string bad : {dataset() + "/training", dataset(), dataset() + "/"}) {
+    const CliRun r = evgrid("export-training " + dataset() + " --out " + bad, *tmp_);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(bad), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dataset() + "/training"));
+  EXPECT_TRUE(fs::exists(dataset() + "/dataset.json"));
+  const CliRun r = evgrid("export-training " + dataset() + " --out " + tmp_->file("x") +
+                              " --format pfm", *tmp_);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--format"), std::string::npos) << r.output;
+}
+
+TEST(Pfm, OpenCVReadsItTopRowFirstWithInfinity) {
+  evg::test::TempDir tmp;
+  evg::ImageF img(3, 2, 1, 0.0f);
+  img.at(0, 0) = 1.5f;
+  img.at(2, 1) = std::numeric_limits<float>::infinity();
+  img.at(1, 1) = 42.25f;
+  evg::mapper::write_pfm(tmp.file("a.pfm"), img);
+  std::ifstream f(tmp.file("a.pfm"), std::ios::binary);
+  std::string head(13, '\0');
+  f.read(head.data(), 13);
+  EXPECT_EQ(head, "Pf\n3 2\n-1.0\n");
+  const cv::Mat m = cv::imread(tmp.file("a.pfm"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(m.type(), CV_32FC1);
+  EXPECT_EQ(m.at<float>(0, 0), 1.5f);
+  EXPECT_EQ(m.at<float>(1, 1), 42.25f);
+  EXPECT_TRUE(std::isinf(m.at<float>(1, 2)));
+  EXPECT_EQ(evg::mapper::read_pfm(tmp.file("a.pfm")).data, img.data);
+}
+
+}  // namespace
