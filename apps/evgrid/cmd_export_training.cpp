@@ -9,6 +9,8 @@
 #include "evg/core/error.hpp"
 #include "evg/io/dataset.hpp"
 #include "evg/map/map_builder.hpp"
+#include "evg/sim/render.hpp"
+#include "evg/sim/scene.hpp"
 #include "evg/training/training.hpp"
 #include "terminal.hpp"
 
@@ -16,7 +18,7 @@ namespace evg::app {
 namespace {
 
 struct ExportTrainingArgs {
-  std::string dataset_dir, out, formats = "middlebury", views;
+  std::string dataset_dir, out, formats = "middlebury", views, scene;
 };
 
 void run_export_training(const ExportTrainingArgs& a) {
@@ -37,6 +39,17 @@ void run_export_training(const ExportTrainingArgs& a) {
     const io::Dataset ds = io::read_dataset(a.dataset_dir);
     options.views = mapper::parse_view_list(ds, a.views);
   }
+  // --scene: the disparity of every rectified left camera is rendered, not resampled.
+  std::unique_ptr<sim::Scene> scene;
+  std::unique_ptr<sim::Renderer> renderer;
+  if (!a.scene.empty()) {
+    scene = std::make_unique<sim::Scene>(sim::load_scene(a.scene));
+    renderer = std::make_unique<sim::Renderer>(scene->world);
+    options.render_source = a.scene;
+    options.render_depth = [&](const CameraModel& model, const Pose& T_world_camera) {
+      return renderer->render_linear(model, T_world_camera, std::nullopt, scene->projector).depth;
+    };
+  }
   const mapper::TrainingExportResult r =
       mapper::export_training(a.dataset_dir, a.out, options, progress_printer());
   std::fprintf(stderr, "\n");
@@ -46,6 +59,12 @@ void run_export_training(const ExportTrainingArgs& a) {
               r.disparity_pixels ? 100.0 * double(r.disparity_valid) / double(r.disparity_pixels)
                                  : 0.0,
               r.seconds, r.seconds / double(r.views));
+  if (r.rendered)
+    std::printf("disparity rendered from %s (it reproduces the data set's truth depth to %.1e m)\n",
+                a.scene.c_str(), r.render_check_max_m);
+  else
+    std::printf("disparity resampled from the truth depth (depth edges and sub-pixel structures "
+                "left out; --scene renders them)\n");
 }
 
 const RegisterCommand kExportTraining{
@@ -58,6 +77,9 @@ const RegisterCommand kExportTraining{
        sub.add_option("--format", a->formats,
                       "disparity formats, comma-separated: middlebury (always), kitti")
            ->default_val("middlebury");
+       sub.add_option("--scene", a->scene,
+                      "the data set's scene file: render each rectified disparity exactly "
+                      "instead of resampling the truth depth");
        sub.add_option("--views", a->views,
                       "ground views: indices, ranges a-b or ids, comma-separated (default all)");
        sub.callback([a] { run_export_training(*a); });

@@ -1,6 +1,7 @@
 // evgrid export-training: the data set and its truth in the formats training loaders read.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -91,7 +92,7 @@ Eigen::Matrix<double, 3, 4> projection(const CameraModel& m, double tx) {
 }
 
 std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& pairs,
-                   std::size_t views, bool textured, bool kitti) {
+                   std::size_t views, bool textured, bool kitti, const std::string& rendered) {
   std::ostringstream s;
   s.precision(6);
   s << "evgrid training export of data set \"" << ds.name << "\" (seed " << ds.seed << "), "
@@ -133,9 +134,18 @@ std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& 
        "  material0.png                  uint8 material id of the rectified left pixel, 255 = none\n"
        "  calib.txt                      Middlebury: cam0, cam1, doffs = 0, baseline [mm], width,\n"
        "                                 height, ndisp, isint, vmin, vmax; Z = baseline * f / (d + doffs)\n\n"
-       "NO VALUE in disparity and depth also marks depth edges: where the raw pixels around a\n"
-       "rectified ray do not lie on one smooth surface the truth along that ray is not known\n"
-       "from the depth images, so it is left out rather than blended.\n"
+       "DISPARITY SOURCE: ";
+  if (!rendered.empty())
+    s << "rendered for each rectified left camera from " << rendered << ": d = f * B / Z\n"
+         "exactly (float32) wherever the ray hits something; no value only where it hits nothing.\n";
+  else
+    s << "resampled from the raw truth depth of the left camera (inverse depth\n"
+         "interpolated). NO VALUE also marks depth edges: where the raw pixels around a\n"
+         "rectified ray do not lie on one smooth surface the truth along that ray is not known\n"
+         "from the depth images, so it is left out rather than blended. A structure thinner\n"
+         "than a raw pixel that falls between raw pixel centres is missed (about 0.1% of the\n"
+         "pixels of the quick hallway); `evgrid export-training --scene` renders it instead.\n";
+  s << "Material images are resampled (nearest raw pixel) in both cases.\n"
        "SEGMENTATION: material ids only. The data set holds no instance ids, so there are no\n"
        "instance segmentation images.\n\nPAIRS (left_right: baseline, rectified f, cx, cy):\n";
   for (const auto& p : pairs)
@@ -191,12 +201,36 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
   bool textured = true;
   for (std::size_t v : views) textured = textured && ds.views[v].textured.size() == rig.size();
 
+  // A renderer must be the data set's world: it has to reproduce the first view's truth depth.
+  double render_check = 0.0;
+  if (options.render_depth) {
+    const std::size_t v0 = views.front();
+    for (std::size_t c = 0; c < rig.size(); ++c) {
+      const ImageF truth_depth = io::read_image_f32(ds.path(truth.views[v0].depth.at(c)));
+      const ImageF mine =
+          options.render_depth(rig.cameras[c].model, rig.T_world_camera(truth.views[v0].T_world_rig, c));
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < truth_depth.data.size() && i < mine.data.size(); ++i) {
+        const double d = std::abs(double(truth_depth.data[i]) - double(mine.data[i]));
+        render_check = std::max(render_check, d);
+        differ += d > 1e-3;
+      }
+      if (mine.data.size() != truth_depth.data.size() || differ > truth_depth.data.size() / 1000)
+        throw InputError(options.render_source, 0, "--scene",
+                         "does not render the truth depth of " + ds.views[v0].id + " " +
+                             rig.cameras[c].name + " (" + std::to_string(differ) +
+                             " pixels differ by over 1 mm): not the world of " + dataset_dir);
+    }
+  }
+
   Staging staging(out_path);
   const fs::path root = staging.path();
   TrainingExportResult result;
   result.out_dir = out_path.string();
   result.views = views.size();
   result.pairs = pairs.size();
+  result.rendered = bool(options.render_depth);
+  result.render_check_max_m = render_check;
 
   // calibration
   make_dir(root / "calibration");
@@ -251,7 +285,8 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
   for (std::size_t m = 0; m < truth.material_names.size(); ++m)
     material_names += "  " + std::to_string(m) + " " + truth.material_names[m] + "\n";
   detail::write_text((root / "README").string(),
-                     readme(ds, pairs, views.size(), textured, options.kitti) + "\n" +
+                     readme(ds, pairs, views.size(), textured, options.kitti,
+                            options.render_depth ? options.render_source : "") + "\n" +
                          material_names);
   result.files += 1;
 
@@ -281,8 +316,12 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
     for (const auto& p : pairs) {
       const fs::path pdir = root / "stereo" / p.name / view.id;
       make_dir(pdir);
-      const RectifiedPair r =
-          rectify_view(p, rig, raw[p.left], raw[p.right], options.edge_tolerance_px);
+      ImageF rendered;
+      if (options.render_depth)
+        rendered = options.render_depth(p.rectified, truth.views[v].T_world_rig * p.T_rig_rect);
+      const RectifiedPair r = rectify_view(p, rig, raw[p.left], raw[p.right],
+                                           options.edge_tolerance_px,
+                                           options.render_depth ? &rendered : nullptr);
       io::write_png((pdir / "im0.png").string(), r.left);
       io::write_png((pdir / "im1.png").string(), r.right);
       if (textured) {

@@ -131,7 +131,7 @@ std::vector<PairRectification> rectify_pairs(const Rig& rig) {
 
 RectifiedPair rectify_view(const PairRectification& pair, const Rig& rig,
                            const RawCameraImages& left, const RawCameraImages& right,
-                           double edge_tolerance_px) {
+                           double edge_tolerance_px, const ImageF* rendered_depth) {
   const CameraModel& ml = rig.cameras.at(pair.left).model;
   const CameraModel& mr = rig.cameras.at(pair.right).model;
   check_size(ml, left.plain, "left plain");
@@ -143,6 +143,10 @@ RectifiedPair rectify_view(const PairRectification& pair, const Rig& rig,
     throw ShapeError("training export: the left depth image does not match the calibration");
   const bool textured = !left.textured.empty() && !right.textured.empty();
   const CameraModel& m = pair.rectified;
+  if (rendered_depth &&
+      (rendered_depth->width != m.width || rendered_depth->height != m.height ||
+       rendered_depth->channels != 1))
+    throw ShapeError("training export: the rendered depth does not match the rectified camera");
   const int w = m.width, h = m.height;
   const double fB = m.fx * pair.baseline_m;
   const double tol = edge_tolerance_px / fB;  // disparity tolerance in inverse depth
@@ -173,7 +177,7 @@ RectifiedPair rectify_view(const PairRectification& pair, const Rig& rig,
             out.material.at(u, v) = left.material.at(xn, yn);
           }
           double inv = 0;
-          if (sample_inverse_depth(left.depth, pl, tol, inv)) {
+          if (!rendered_depth && sample_inverse_depth(left.depth, pl, tol, inv)) {
             const double Z = (1.0 / inv) / dl.z();  // z-depth in the rectified left frame
             out.depth.at(u, v) = float(Z);
             out.disparity.at(u, v) = float(fB / Z);
@@ -189,6 +193,15 @@ RectifiedPair rectify_view(const PairRectification& pair, const Rig& rig,
         }
       }
     }
+  }
+  if (rendered_depth) {
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const float Z = rendered_depth->at(u, v);
+        if (!(Z > 0)) continue;
+        out.depth.at(u, v) = Z;
+        out.disparity.at(u, v) = float(fB / double(Z));
+      }
   }
   return out;
 }

@@ -6,6 +6,7 @@
 // Unlike the other mapper stages this one reads the data set's truth/ (true calibration, true
 // poses, depth, material): it exports the truth, it does not map with it.
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -59,17 +60,31 @@ struct RawCameraImages {
 /// each rectified ray is interpolated (inverse depth, bilinear) from the raw depth where the
 /// 2 x 2 raw pixels around it lie on one smooth surface (slopes agree to
 /// `edge_tolerance_px` of disparity); elsewhere (depth edges, misses, outside the raw image)
-/// there is no value. Throws evg::ShapeError for images of the wrong size.
+/// there is no value. A thin structure that falls between the raw pixels is missed that way;
+/// `rendered_depth`, the z-depth rendered for the rectified left camera itself (same size as
+/// `pair.rectified`), has no such gap: when given, disparity and depth come from it at every
+/// pixel with a hit. Throws evg::ShapeError for images of the wrong size.
 [[nodiscard]] RectifiedPair rectify_view(const PairRectification& pair, const Rig& rig,
                                          const RawCameraImages& left,
                                          const RawCameraImages& right,
-                                         double edge_tolerance_px = 0.02);
+                                         double edge_tolerance_px = 0.02,
+                                         const ImageF* rendered_depth = nullptr);
+
+/// Renders the z-depth [m] (0 = nothing hit) that a camera of `model` at `T_world_camera` sees
+/// in the data set's world. The command line builds one from the scene (evg::sim); this
+/// library does not link the simulator.
+using DepthRenderFn = std::function<ImageF(const CameraModel& model, const Pose& T_world_camera)>;
 
 struct TrainingExportOptions {
   bool middlebury = true;   ///< disp0.pfm + calib.txt per pair and view (always written)
   bool kitti = false;       ///< disp0_kitti.png as well (16-bit, disparity * 256, 0 = none)
   std::vector<std::size_t> views;  ///< data set view indices; empty: every ground view
   double edge_tolerance_px = 0.02;
+  /// When set, each pair's disparity is rendered for its rectified left camera (exact
+  /// f * B / Z at every pixel) instead of resampled from the raw depth. It is first checked
+  /// against the data set: it must reproduce the truth depth of the first view's cameras.
+  DepthRenderFn render_depth;
+  std::string render_source;  ///< what render_depth renders (a scene file), for the README
   void validate() const;    ///< throws evg::InputError
 };
 
@@ -80,6 +95,8 @@ struct TrainingExportResult {
   std::size_t files = 0;
   std::size_t disparity_pixels = 0;  ///< rectified left pixels, all pairs and views
   std::size_t disparity_valid = 0;   ///< of which have a value
+  bool rendered = false;             ///< disparity rendered (render_depth) or resampled
+  double render_check_max_m = 0.0;   ///< worst depth difference of the render check [m]
   double seconds = 0.0;
 };
 
