@@ -302,36 +302,51 @@ TEST_F(ExportTraining, ARendererOfAnotherWorldIsRefused) {
   EXPECT_FALSE(fs::exists(tmp_->file("other")));
 }
 
-// A truth point seen at (u, v) with disparity d lands, in the raw right camera rectified by
-// OpenCV with the exported YAML (K, D, R, P), at (u - d, v).
+// A truth point (rendered afresh for the rectified left camera) seen at (u, v) lands, in the
+// raw right camera rectified by OpenCV with the exported YAML (K, D, R, P), at (u - d, v), d
+// the exported disparity.
 TEST_F(ExportTraining, RowsAlignInTheRectifiedRightImageByOpenCV) {
+ for (const std::string& export_dir : {out(), out_rendered()}) {
   double worst_y = 0, worst_x = 0;
-  std::size_t points = 0;
+  std::size_t points = 0, with_disparity = 0, off = 0;
   for (const auto& p : pair_names()) {
     const std::string right = p.substr(p.find('_') + 1);
-    const YAML::Node y = YAML::LoadFile(out() + "/calibration/" + p + "/right.yaml");
+    const YAML::Node y = YAML::LoadFile(export_dir + "/calibration/" + p + "/right.yaml");
     const cv::Mat K = yaml_matrix(y["camera_matrix"]), D = yaml_matrix(y["distortion_coefficients"]),
                   R = yaml_matrix(y["rectification_matrix"]), P = yaml_matrix(y["projection_matrix"]);
-    const auto rect_poses = read_tum(out() + "/poses/" + p + ".txt");
-    const auto right_poses = read_tum(out() + "/poses/" + right + ".txt");
+    const auto rect_poses = read_tum(export_dir + "/poses/" + p + ".txt");
+    const auto right_poses = read_tum(export_dir + "/poses/" + right + ".txt");
     for (const auto& id : view_ids(p)) {
-      const std::string dir = out() + "/stereo/" + p + "/" + id + "/";
+      const std::string dir = export_dir + "/stereo/" + p + "/" + id + "/";
       const Calib c = read_calib(dir + "calib.txt");
       const cv::Mat d = cv::imread(dir + "disp0.pfm", cv::IMREAD_UNCHANGED);
-      const evg::Pose T_right_rect = right_poses.at(view_index(id)).inverse() * rect_poses.at(view_index(id));
-      std::vector<cv::Point2d> raw, at;
+      evg::CameraModel m;
+      m.width = c.width;
+      m.height = c.height;
+      m.fx = m.fy = c.f;
+      m.cx = c.cx;
+      m.cy = c.cy;
+      m.k1 = m.k2 = 0;
+      const evg::Pose T_world_rect = rect_poses.at(view_index(id));
+      const evg::ImageF Z =
+          renderer_->render_linear(m, T_world_rect, std::nullopt, scene_->projector).depth;
+      const evg::Pose T_right_rect = right_poses.at(view_index(id)).inverse() * T_world_rect;
+      std::vector<cv::Point2d> raw;
+      std::vector<cv::Point3d> at;  // u, v, disparity (NaN: none)
       for (int v = 0; v < d.rows; v += 2) {
         for (int u = 0; u < d.cols; u += 2) {
-          const float disp = d.at<float>(v, u);
-          if (!std::isfinite(disp)) continue;
-          const double Z = c.f * c.baseline_m / disp;
-          const evg::Vec3 X = T_right_rect * evg::Vec3((u - c.cx) / c.f * Z, (v - c.cy) / c.f * Z, Z);
-          if (X.z() <= 0) continue;
+          const double z = Z.at(u, v);
+          if (!(z > 0)) continue;
+          const evg::Vec3 X = T_right_rect * evg::Vec3((u - c.cx) / c.f * z, (v - c.cy) / c.f * z, z);
+          if (X.z() <= 0.05) continue;
           std::vector<cv::Point3d> obj{{X.x(), X.y(), X.z()}};
           std::vector<cv::Point2d> img;
           cv::projectPoints(obj, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, img);
+          if (img[0].x < 0 || img[0].y < 0 || img[0].x > c.width - 1 || img[0].y > c.height - 1)
+            continue;  // outside the raw right image
           raw.push_back(img[0]);
-          at.emplace_back(u - disp, v);
+          const float disp = d.at<float>(v, u);
+          at.emplace_back(u, v, std::isfinite(disp) ? double(disp) : std::nan(""));
         }
       }
       std::vector<cv::Point2d> rect;
@@ -339,16 +354,27 @@ TEST_F(ExportTraining, RowsAlignInTheRectifiedRightImageByOpenCV) {
                           cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
       for (std::size_t i = 0; i < rect.size(); ++i) {
         worst_y = std::max(worst_y, std::abs(rect[i].y - at[i].y));
-        worst_x = std::max(worst_x, std::abs(rect[i].x - at[i].x));
+        if (std::isnan(at[i].z)) continue;
+        const double ex = std::abs(rect[i].x - (at[i].x - at[i].z));
+        off += ex > 0.01;
+        if (ex <= 0.01) worst_x = std::max(worst_x, ex);
+        ++with_disparity;
       }
       points += rect.size();
     }
   }
-  std::printf("rows: %zu truth points, max |y_right - y_left| %.2e px, max |x_right - (u - d)| "
-              "%.2e px\n", points, worst_y, worst_x);
+  std::printf("%s: rows: %zu truth points, max |y_right - y_left| %.2e px; %zu with "
+              "disparity, |x_right - (u - d)| over 0.01 px at %zu, max %.2e px among the rest\n",
+              fs::path(export_dir).filename().c_str(), points, worst_y, with_disparity, off,
+              worst_x);
   ASSERT_GT(points, 1000u);
   EXPECT_LT(worst_y, 0.5);
-  EXPECT_LT(worst_x, 0.01);
+  if (export_dir == out_rendered()) {
+    EXPECT_EQ(off, 0u);
+  } else {
+    EXPECT_LT(double(off), 0.002 * double(with_disparity));  // sub-pixel structures
+  }
+ }
 }
 
 // OpenCV's own rectification from the exported YAML gives the exported images.
