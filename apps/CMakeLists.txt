@@ -3,7 +3,7 @@ add_executable(evgrid
   evgrid/main.cpp evgrid/command.cpp evgrid/terminal.cpp
   evgrid/cmd_simulate.cpp evgrid/cmd_calibrate.cpp evgrid/cmd_stereo.cpp evgrid/cmd_map.cpp
   evgrid/cmd_score.cpp evgrid/cmd_render.cpp evgrid/cmd_learn.cpp evgrid/cmd_export.cpp
-  evgrid/cmd_export_training.cpp)
+  evgrid/cmd_export_training.cpp evgrid/cmd_batch.cpp)
 target_link_libraries(evgrid PRIVATE evg::warnings evg::core evg::io evg::sim evg::stereo
                       evg::calibrate evg::evidence evg::map evg::colour evg::views evg::export
                       evg::learn evg::training evg::metrics CLI11::CLI11)
