@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 
 #include "evg/core/error.hpp"
 #include "evg/io/ranges_io.hpp"
@@ -160,6 +161,22 @@ TEST(RangedFeature, BestRangeIsRefinedToTheParabolaVertex) {
   EXPECT_FLOAT_EQ(f.best_range(), 1.0f);
   f.best = -1;
   EXPECT_EQ(f.best_range(), 0.0f);
+}
+
+TEST(RangedFeature, ParabolaVertexAndRunnerUp) {
+  EXPECT_DOUBLE_EQ(parabola_vertex(2.0, 1.0, 4.0), -0.25);  // 0.5 (2 - 4) / 4
+  EXPECT_FLOAT_EQ(parabola_vertex(4.0f, 1.0f, 2.0f), 0.25f);
+  EXPECT_EQ(parabola_vertex(9.0, 1.0, 1.0), 0.5);              // clamped to half a step
+  EXPECT_EQ(parabola_vertex(1.0, 2.0, 1.0), 0.0);              // not a minimum
+  EXPECT_EQ(parabola_vertex(std::numeric_limits<float>::infinity(), 1.0f, 2.0f), 0.0f);
+  RangedFeature f;
+  f.costs = {3.0f, 9.0f, 1.0f, 2.0f, 8.0f, 5.0f, std::numeric_limits<float>::infinity()};
+  f.best = 2;
+  EXPECT_EQ(runner_up_cost(f, 1), 3.0);  // indices 0, 4, 5 lie more than one away
+  EXPECT_EQ(runner_up_cost(f, 2), 5.0);  // only 5 (and the infinite 6)
+  EXPECT_EQ(runner_up_cost(f, 4), std::numeric_limits<double>::infinity());
+  f.best = -1;
+  EXPECT_EQ(runner_up_cost(f, 1), std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

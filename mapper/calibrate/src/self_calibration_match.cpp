@@ -3,54 +3,12 @@
 // The matcher's 1-D track cannot say where off the track the match lies; this search can.
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numeric>
 
 #include "evg/calibrate/self_calibration.hpp"
 
 namespace evg::mapper {
 namespace {
-
-/// Cost of the interest window at (ax, ay) in `a` against the window at (bx, by) in `b`: the
-/// matcher's cost (mean squared difference less the clipped difference of channel means).
-double window_cost(const MatchView& view, const MatchSetup& setup, int sa, int ax, int ay, int sb,
-                   int bx, int by) {
-  const MatchImage& a = view.images[sa];
-  const MatchImage& b = view.images[sb];
-  const float* ma = view.means[sa].at(ax, ay);
-  const float* mb = view.means[sb].at(bx, by);
-  const int channels = a.channels;
-  const double clip = setup.params.mean_clip;
-  double m[3];
-  for (int c = 0; c < channels; ++c) m[c] = std::clamp(double(ma[c] - mb[c]), -clip, clip);
-  double cost = 0;
-  for (const WindowRun& run : setup.window.runs)
-    for (int dx = run.dx0; dx < run.dx0 + run.length; ++dx) {
-      const float* pa = a.at(ax + dx, ay + run.dy);
-      const float* pb = b.at(bx + dx, by + run.dy);
-      for (int c = 0; c < channels; ++c) {
-        const double d = pa[c] - pb[c] - m[c];
-        cost += d * d;
-      }
-    }
-  return cost / (double(setup.window.area) * channels);
-}
-
-/// Best cost away from the best hypothesis: how distinctive the match is.
-double runner_up_cost(const RangedFeature& f, int exclusion) {
-  double c2 = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < int(f.costs.size()); ++k)
-    if (std::abs(k - f.best) > exclusion && std::isfinite(f.costs[k]))
-      c2 = std::min(c2, double(f.costs[k]));
-  return c2;
-}
-
-/// Offset of a parabola's vertex through (-1, cm), (0, c0), (+1, cp), within half a pixel.
-double parabola_vertex(double cm, double c0, double cp) {
-  const double curvature = cm - 2 * c0 + cp;
-  if (!(curvature > 0)) return 0.0;
-  return std::clamp(0.5 * (cm - cp) / curvature, -0.5, 0.5);
-}
 
 /// Sub-pixel position of the feature's match in slot `sb` near `nominal`; false if none.
 bool search_match(const MatchView& view, const MatchSetup& setup, int sa, int ax, int ay, int sb,

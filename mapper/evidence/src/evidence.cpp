@@ -209,12 +209,8 @@ std::vector<RayGeometry> ray_geometry(const Rig& rig) {
 
 double uniqueness(const RangedFeature& f) {
   if (f.best < 0 || std::size_t(f.best) >= f.costs.size()) return 0.0;
-  const std::size_t best = std::size_t(f.best);
-  double second = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < f.costs.size(); ++k)
-    if (k + kPeakHalfWidth < best || k > best + kPeakHalfWidth)
-      if (std::isfinite(f.costs[k])) second = std::min(second, double(f.costs[k]));
-  const double c1 = std::max(0.0, double(f.costs[best]));
+  const double second = runner_up_cost(f, int(kPeakHalfWidth));
+  const double c1 = std::max(0.0, double(f.costs[std::size_t(f.best)]));
   if (!std::isfinite(second)) return std::numeric_limits<double>::infinity();
   return c1 > 0 ? second / c1 - 1.0 : std::numeric_limits<double>::infinity();
 }

@@ -101,6 +101,29 @@ MatchImage window_means(const MatchImage& image, const MatchWindow& window) {
   return out;
 }
 
+double window_cost(const MatchView& view, const MatchSetup& setup, int sa, int ax, int ay, int sb,
+                   int bx, int by) {
+  const MatchImage& a = view.images[sa];
+  const MatchImage& b = view.images[sb];
+  const float* ma = view.means[sa].at(ax, ay);
+  const float* mb = view.means[sb].at(bx, by);
+  const int channels = a.channels;
+  const double clip = setup.params.mean_clip;
+  double m[3];
+  for (int c = 0; c < channels; ++c) m[c] = std::clamp(double(ma[c] - mb[c]), -clip, clip);
+  double cost = 0;
+  for (const WindowRun& run : setup.window.runs)
+    for (int dx = run.dx0; dx < run.dx0 + run.length; ++dx) {
+      const float* pa = a.at(ax + dx, ay + run.dy);
+      const float* pb = b.at(bx + dx, by + run.dy);
+      for (int c = 0; c < channels; ++c) {
+        const double d = pa[c] - pb[c] - m[c];
+        cost += d * d;
+      }
+    }
+  return cost / (double(setup.window.area) * channels);
+}
+
 Vec3 feature_direction(const MatchView& view, int slot, double x, double y) {
   const CameraModel& m = view.models[slot];
   const Vec3 d_camera = Vec3((x - m.cx) / m.fx, (y - m.cy) / m.fy, 1.0).normalized();

@@ -1,52 +1,20 @@
-// The plain matcher: every window cost from scratch, in double, straight from the definition
-// cost = sum over pixels and channels of (a - b - m_c)^2 / samples, m_c the clipped difference
-// of the channel means. Tests hold the fast matcher to it.
+// The plain matcher: every window cost from scratch by window_cost(), in double, straight from
+// the definition cost = sum over pixels and channels of (a - b - m_c)^2 / samples, m_c the
+// clipped difference of the channel means. Tests hold the fast matcher to it.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "evg/core/error.hpp"
 #include "evg/stereo/matcher.hpp"
 #include "matcher_tracks.hpp"
 
 namespace evg::mapper {
-namespace {
-
-std::vector<Eigen::Vector2i> window_pixels(const MatchWindow& w) {
-  std::vector<Eigen::Vector2i> px;
-  for (const WindowRun& r : w.runs)
-    for (int dx = r.dx0; dx < r.dx0 + r.length; ++dx) px.emplace_back(dx, r.dy);
-  return px;
-}
-
-double window_cost(const MatchView& view, const MatchSetup& setup, const InterestPoint& ip, int j,
-                   const Eigen::Vector2i& t) {
-  const auto pixels = window_pixels(setup.window);
-  const MatchImage& a_img = view.images[ip.slot];
-  const MatchImage& b_img = view.images[j];
-  const int channels = a_img.channels;
-  double cost = 0;
-  for (int c = 0; c < channels; ++c) {
-    double mean_a = 0, mean_b = 0;
-    for (const auto& o : pixels) {
-      mean_a += a_img.at(ip.x + o.x(), ip.y + o.y())[c];
-      mean_b += b_img.at(t.x() + o.x(), t.y() + o.y())[c];
-    }
-    const double n = double(pixels.size());
-    const double clip = setup.params.mean_clip;
-    const double m = std::clamp((mean_a - mean_b) / n, -clip, clip);
-    for (const auto& o : pixels) {
-      const double d =
-          a_img.at(ip.x + o.x(), ip.y + o.y())[c] - b_img.at(t.x() + o.x(), t.y() + o.y())[c] - m;
-      cost += d * d;
-    }
-  }
-  return cost / (double(pixels.size()) * channels);
-}
-
-}  // namespace
 
 RangedFeature match_feature_reference(const MatchView& view, const MatchSetup& setup,
                                       const InterestPoint& ip) {
+  if (view.means.size() != view.images.size())
+    throw ShapeError("match_feature_reference: the view has no window means (use prepare)");
   RangedFeature f;
   f.camera = view.cameras[ip.slot];
   f.pixel = Vec2(ip.x, ip.y);
@@ -71,7 +39,8 @@ RangedFeature match_feature_reference(const MatchView& view, const MatchSetup& s
         const Eigen::Vector2i p = q + o;
         const double penalty =
             setup.params.fine_penalty * (p.cast<double>() - nominal).squaredNorm();
-        best = std::min(best, window_cost(view, setup, ip, t.slot, p) + penalty);
+        const double cost = window_cost(view, setup, ip.slot, ip.x, ip.y, t.slot, p.x(), p.y());
+        best = std::min(best, cost + penalty);
       }
       total += best;
     }

@@ -53,6 +53,14 @@ struct MatchSetup {
 /// Per-pixel window means of an image (RGBX, same layout and border).
 [[nodiscard]] MatchImage window_means(const MatchImage& image, const MatchWindow& window);
 
+/// The match cost of the window at (ax, ay) in slot `sa` against the window at (bx, by) in slot
+/// `sb`, straight from its definition in double: the mean over the window's pixels and channels
+/// of (a - b - m_c)^2, m_c the difference of the channel means (view.means, which must be
+/// there: StereoRanger::prepare) clipped to +-mean_clip. The fast matcher computes the same in
+/// fixed point; self-calibration's 2-D search and the reference matcher call this.
+[[nodiscard]] double window_cost(const MatchView& view, const MatchSetup& setup, int sa, int ax,
+                                 int ay, int sb, int bx, int by);
+
 /// Range hypotheses [m] along the ray from slot `slot` through `dir_world`: steps of about
 /// params.step_px in the fastest-moving other camera, never below params.voxel_m, keeping only
 /// ranges every other camera sees with the fine search and window inside its image.
