@@ -66,3 +66,21 @@ TEST(GridWalk, RandomSegmentsAreConnectedAndCoverEndpoints) {
 }
 
 }  // namespace evg
+
+namespace evg {
+namespace {
+
+// The plan views' column rule: the longest run above the threshold, ties to the higher run.
+TEST(Grid, LargestClusterOfAColumn) {
+  DenseGrid<float> g(unit_grid(), 0.0f);
+  for (int k : {0, 1, 4, 5, 6, 9}) g.at(CellIndex(3, 4, k)) = 1.0f;
+  EXPECT_EQ(largest_cluster(g, 3, 4, 0.5f).bottom, 4);
+  EXPECT_EQ(largest_cluster(g, 3, 4, 0.5f).top, 6);
+  g.at(CellIndex(3, 4, 2)) = 1.0f;  // now 0..2 ties 4..6: the higher wins
+  EXPECT_EQ(largest_cluster(g, 3, 4, 0.5f).bottom, 4);
+  EXPECT_TRUE(largest_cluster(g, 3, 4, 1.0f).empty());
+  EXPECT_TRUE(largest_cluster(g, 0, 0, 0.5f).empty());
+}
+
+}  // namespace
+}  // namespace evg

@@ -33,4 +33,19 @@ void Thresholds::validate() const {
     throw InputError("thresholds", 0, "empty", "the empty threshold must not exceed the occupied one");
 }
 
+ColumnCluster largest_cluster(const DenseGrid<float>& grid, int i, int j, float above) {
+  ColumnCluster best;
+  const int nz = grid.spec().dims.z();
+  for (int k = 0; k < nz;) {
+    if (!(grid.at(CellIndex(i, j, k)) > above)) {
+      ++k;
+      continue;
+    }
+    const int bottom = k;
+    while (k < nz && grid.at(CellIndex(i, j, k)) > above) ++k;
+    if (k - bottom >= best.top - best.bottom + 1) best = {bottom, k - 1};  // ties: higher run
+  }
+  return best;
+}
+
 }  // namespace evg

@@ -110,13 +110,13 @@ ImageU8 plan_view_classes(const DenseGrid<float>& grid, const ExportOptions& opt
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       std::array<std::uint8_t, 3> rgb = kPlanUnknown;
-      for (int k = nz - 1; k >= 0; --k) {
-        const CellClass c = options.thresholds.classify(grid.at(CellIndex(i, j, k)));
-        if (c == CellClass::kOccupied) {
-          rgb = height_colour(spec.centre(CellIndex(i, j, k)).z(), options);
-          break;
-        }
-        if (c == CellClass::kEmpty) rgb = kPlanEmpty;
+      const ColumnCluster cl = largest_cluster(grid, i, j, options.thresholds.occupied);
+      if (!cl.empty()) {
+        rgb = height_colour(spec.centre(CellIndex(i, j, cl.top)).z(), options);
+      } else {
+        for (int k = 0; k < nz && rgb == kPlanUnknown; ++k)
+          if (options.thresholds.classify(grid.at(CellIndex(i, j, k))) == CellClass::kEmpty)
+            rgb = kPlanEmpty;
       }
       std::copy(rgb.begin(), rgb.end(), &image.at(i, ny - 1 - j, 0));  // +y up in the picture
     }

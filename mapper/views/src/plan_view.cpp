@@ -5,29 +5,14 @@
 
 namespace evg::mapper {
 
-ColumnCluster largest_cluster(const ColouredGrid& grid, int i, int j) {
-  ColumnCluster best;
-  const int nz = grid.spec().dims.z();
-  for (int k = 0; k < nz;) {
-    if (!grid.opaque(CellIndex(i, j, k))) {
-      ++k;
-      continue;
-    }
-    const int bottom = k;
-    while (k < nz && grid.opaque(CellIndex(i, j, k))) ++k;
-    if (k - bottom >= best.top - best.bottom + 1) best = {bottom, k - 1};  // ties: higher run
-  }
-  return best;
-}
-
 ImageU8 render_plan_view(const ColouredGrid& grid, const PlanViewOptions& options) {
   const CellIndex d = grid.spec().dims;
   ImageU8 img(d.x(), d.y(), 3);
   tbb::parallel_for(0, d.y(), [&](int j) {
     for (int i = 0; i < d.x(); ++i) {
-      const ColumnCluster cl = largest_cluster(grid, i, j);
+      const ColumnCluster cl = largest_cluster(grid.log_odds(), i, j, grid.opaque_above());
       Rgb8 rgb = options.background;
-      if (cl.top >= cl.bottom) {
+      if (!cl.empty()) {
         rgb = options.uncoloured;
         for (int k = cl.top; k >= cl.bottom; --k) {
           if (const auto c = grid.colour(grid.spec().linear(CellIndex(i, j, k)))) {

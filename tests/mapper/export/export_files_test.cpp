@@ -106,9 +106,11 @@ TEST(ExportFiles, OctomapReadsTheBtFileBack) {
   EXPECT_EQ(leaves_occupied, 24u);
 }
 
-TEST(ExportFiles, PlanViewColoursTopOccupiedEmptyAndUnknown) {
+TEST(ExportFiles, PlanViewColoursTopOfLargestClusterEmptyAndUnknown) {
   test::TempDir tmp;
-  const auto g = box_grid();
+  auto g = box_grid();
+  g.at(CellIndex(11, 6, 8)) = 1.0f;   // a lamp over the box: the box is the larger cluster
+  g.at(CellIndex(17, 12, 8)) = 1.0f;  // a lamp over unknown: the lamp is the only cluster
   ExportOptions o;
   const ImageU8 plan = plan_view_classes(g, o);
   ASSERT_EQ(plan.width, 20);
@@ -120,6 +122,7 @@ TEST(ExportFiles, PlanViewColoursTopOccupiedEmptyAndUnknown) {
   EXPECT_EQ(rgb(11, 6), height_colour(g.spec().centre(CellIndex(11, 6, 3)).z(), o));
   EXPECT_EQ(rgb(3, 9), kPlanEmpty);
   EXPECT_EQ(rgb(15, 12), kPlanUnknown);
+  EXPECT_EQ(rgb(17, 12), height_colour(g.spec().centre(CellIndex(17, 12, 8)).z(), o));
   EXPECT_EQ(rgb(0, 0), kPlanUnknown);
   write_plan_png(tmp.file("plan.png"), g, o);
   const ImageU8 back = io::read_image_u8(tmp.file("plan.png"));

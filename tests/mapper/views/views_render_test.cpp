@@ -126,8 +126,8 @@ TEST(PlanView, ShowsTheTopOfTheLargestClusterOfEachColumn) {
   for (int k = 3; k < 5; ++k) s.set(8, 5, k, std::nullopt);  // nothing painted at all
   const io::SparseColours c = s.colours();
   const ColouredGrid g(s.grid, c);
-  EXPECT_EQ(largest_cluster(g, 6, 5).bottom, 10);
-  EXPECT_EQ(largest_cluster(g, 6, 5).top, 14);
+  EXPECT_EQ(largest_cluster(s.grid, 6, 5, g.opaque_above()).bottom, 10);
+  EXPECT_EQ(largest_cluster(s.grid, 6, 5, g.opaque_above()).top, 14);
   const PlanViewOptions o;
   const ImageU8 img = render_plan_view(g, o);
   ASSERT_EQ(img.width, 40);
@@ -145,8 +145,8 @@ TEST(PlanView, EqualClustersGoToTheHigherOne) {
   Scene s;
   for (int k : {0, 1, 2, 8, 9, 10}) s.set(3, 3, k, std::nullopt);
   const ColouredGrid g(s.grid, s.colours());
-  EXPECT_EQ(largest_cluster(g, 3, 3).bottom, 8);
-  EXPECT_EQ(largest_cluster(g, 3, 4).top, -1);
+  EXPECT_EQ(largest_cluster(s.grid, 3, 3, g.opaque_above()).bottom, 8);
+  EXPECT_EQ(largest_cluster(s.grid, 3, 4, g.opaque_above()).top, -1);
 }
 
 TEST(Views, ColoursOfAnotherGridAreRejected) {

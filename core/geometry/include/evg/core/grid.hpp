@@ -92,4 +92,17 @@ struct Thresholds {
   }
 };
 
+/// A run of cells [bottom, top] (inclusive) of one grid column; empty when top < bottom.
+struct ColumnCluster {
+  int bottom = 0;
+  int top = -1;
+  [[nodiscard]] bool empty() const { return top < bottom; }
+};
+
+/// The plan view's rule, for both `evgrid render --plan` and `evgrid export --plan`: the
+/// largest run of consecutive cells with log-odds above `above` in column (i, j); ties go to
+/// the higher run.
+[[nodiscard]] ColumnCluster largest_cluster(const DenseGrid<float>& grid, int i, int j,
+                                            float above);
+
 }  // namespace evg

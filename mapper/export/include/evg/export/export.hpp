@@ -39,8 +39,9 @@ std::size_t write_ply(const std::string& path, const DenseGrid<float>& grid,
 std::size_t write_octomap_bt(const std::string& path, const DenseGrid<float>& grid,
                              const ExportOptions& options);
 
-/// Plan view, one pixel per column (x right, y up): the topmost occupied cell's height
-/// colour; else, if any cell of the column is empty, kPlanEmpty; else kPlanUnknown.
+/// Plan view, one pixel per column (x right, y up), by the rule of `evgrid render --plan`: the
+/// height colour of the top cell of the column's largest occupied cluster (evg::largest_cluster);
+/// else, if any cell of the column is empty, kPlanEmpty; else kPlanUnknown.
 inline constexpr std::array<std::uint8_t, 3> kPlanEmpty{235, 235, 235};
 inline constexpr std::array<std::uint8_t, 3> kPlanUnknown{48, 48, 56};
 [[nodiscard]] ImageU8 plan_view_classes(const DenseGrid<float>& grid, const ExportOptions& options);
