@@ -70,6 +70,22 @@ TEST(GridWalk, RandomSegmentsAreConnectedAndCoverEndpoints) {
 namespace evg {
 namespace {
 
+// The plain first-opaque walk of the colour and panorama references: cells whose exit lies
+// before near_m are passed over, the walk ends at max_range_m.
+TEST(GridWalk, FirstCellAboveHonoursNearAndFar) {
+  DenseGrid<float> g(unit_grid(), -1.0f);
+  g.at(CellIndex(2, 0, 0)) = 1.0f;
+  g.at(CellIndex(6, 0, 0)) = 0.5f;  // not above 0.5
+  g.at(CellIndex(7, 0, 0)) = 2.0f;
+  const Vec3 from(0.5, 0.5, 0.5), x(1, 0, 0);
+  auto cell = [&](int i) { return std::int64_t(g.spec().linear(CellIndex(i, 0, 0))); };
+  EXPECT_EQ(first_cell_above(g, from, x, 0.0, 20.0, 0.5f), cell(2));
+  EXPECT_EQ(first_cell_above(g, from, x, 2.0, 20.0, 0.5f), cell(2));  // it leaves at 2.5
+  EXPECT_EQ(first_cell_above(g, from, x, 3.0, 20.0, 0.5f), cell(7));
+  EXPECT_EQ(first_cell_above(g, from, x, 3.0, 6.0, 0.5f), -1);
+  EXPECT_EQ(first_cell_above(g, from, x, 3.0, 20.0, 0.4f), cell(6));
+}
+
 // The plan views' column rule: the longest run above the threshold, ties to the higher run.
 TEST(Grid, LargestClusterOfAColumn) {
   DenseGrid<float> g(unit_grid(), 0.0f);

@@ -1,4 +1,6 @@
-// Bricks of opaque cells and the two-level ray walk over them.
+// Bricks of opaque cells and the two-level ray walk over them. The walk is its own, not
+// evg::walk_segment, because it leaps whole empty bricks; first_cell_above is the plain walk
+// that the tests hold it to.
 #include "evg/colour/colour_bricks.hpp"
 
 #include <tbb/parallel_for.h>

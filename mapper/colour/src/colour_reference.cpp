@@ -5,22 +5,6 @@
 #include "colour_detail.hpp"
 
 namespace evg::mapper {
-namespace {
-
-/// Linear index of the first opaque cell along the ray, or -1.
-std::int64_t first_opaque(const DenseGrid<float>& g, const Vec3& origin, const Vec3& dir,
-                          const ColourOptions& o) {
-  std::int64_t hit = -1;
-  walk_segment(g.spec(), origin, origin + dir * o.max_range_m,
-               [&](const CellIndex& c, double, double t_exit) {
-                 if (t_exit < o.near_m || !(g.at(c) > o.opaque_above)) return true;
-                 hit = std::int64_t(g.spec().linear(c));
-                 return false;
-               });
-  return hit;
-}
-
-}  // namespace
 
 CellColours project_colours_reference(const DenseGrid<float>& log_odds,
                                       const std::vector<ColourSource>& sources,
@@ -38,7 +22,9 @@ CellColours project_colours_reference(const DenseGrid<float>& log_odds,
                       for (std::size_t n = 0; n < samples.size(); ++n) {
                         const Vec3 dir = src.T_world_camera.linear() *
                                          src.camera.ray(Vec2(samples.u(n), samples.v(n)));
-                        const std::int64_t hit = first_opaque(log_odds, origin, dir, options);
+                        const std::int64_t hit =
+                            first_cell_above(log_odds, origin, dir, options.near_m,
+                                             options.max_range_m, options.opaque_above);
                         if (hit >= 0) winners[n] = std::int32_t(out.find(std::uint32_t(hit)));
                       }
                     },

@@ -18,14 +18,9 @@ namespace {
 
 /// Colour of the first opaque cell along the ray, cell by cell (the reference).
 Rgb8 cast(const ColouredGrid& grid, const Vec3& from, const Vec3& dir, const PanoramaOptions& o) {
-  Rgb8 out = o.background;
-  walk_segment(grid.spec(), from, from + dir * o.max_range_m,
-               [&](const CellIndex& c, double, double) {
-                 if (!grid.opaque(c)) return true;
-                 out = grid.colour(grid.spec().linear(c)).value_or(o.uncoloured);
-                 return false;
-               });
-  return out;
+  const std::int64_t hit =
+      first_cell_above(grid.log_odds(), from, dir, 0.0, o.max_range_m, grid.opaque_above());
+  return hit < 0 ? o.background : grid.colour(std::size_t(hit)).value_or(o.uncoloured);
 }
 
 /// The panorama's pixel rays, each coloured by `cast(p_world, dir)`.

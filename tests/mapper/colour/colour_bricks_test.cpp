@@ -1,4 +1,4 @@
-// The brick-skipping ray walk against a plain walk_segment over the whole ray.
+// The brick-skipping ray walk against the plain walk over the whole ray (first_cell_above).
 #include "evg/colour/colour_bricks.hpp"
 
 #include <gtest/gtest.h>
@@ -9,18 +9,6 @@
 
 namespace evg::mapper {
 namespace {
-
-/// Plain reference: the first cell along the ray above the threshold with t_exit >= near.
-std::int64_t first_opaque_plain(const DenseGrid<float>& g, float thr, const Vec3& o, const Vec3& d,
-                                double near_m, double max_m) {
-  std::int64_t hit = -1;
-  walk_segment(g.spec(), o, o + d * max_m, [&](const CellIndex& c, double, double t_exit) {
-    if (t_exit < near_m || !(g.at(c) > thr)) return true;
-    hit = std::int64_t(g.spec().linear(c));
-    return false;
-  });
-  return hit;
-}
 
 /// Dims that are not multiples of the brick, sparse random cells and a few solid slabs.
 DenseGrid<float> cluttered_grid(std::mt19937& rng) {
@@ -60,7 +48,7 @@ TEST(OpaqueBricks, SameFirstCellAsThePlainWalk) {
     const double near_m = (r % 3) * 0.07, max_m = 0.3 + (r % 5) * 0.6;
     double t_enter = -1;
     const std::int64_t fast = bricks.first_opaque(o, d, near_m, max_m, &t_enter);
-    const std::int64_t plain = first_opaque_plain(g, 0.5f, o, d, near_m, max_m);
+    const std::int64_t plain = first_cell_above(g, o, d, near_m, max_m, 0.5f);
     same += fast == plain;
     if (fast < 0) continue;
     ++hits;

@@ -143,29 +143,17 @@ struct Interior {
 /// visit(linear_index) for each cell; returns the number of cells.
 template <class Visit>
 int walk_segment_linear(const GridSpec& spec, const Vec3& from, const Vec3& to, Visit&& visit) {
-  const Vec3 d = to - from;
-  const double length = d.norm();
-  if (!(length > 0)) return 0;
-  const Vec3 dir = d / length;
-  double t0, t1;
-  if (!clip_segment_to_grid(spec, from, dir, length, t0, t1)) return 0;
-  const double s = spec.cell_size;
-  CellIndex c = spec.cell_of(from + dir * (t0 + 1e-9));
-  for (int a = 0; a < 3; ++a) c[a] = std::clamp(c[a], 0, spec.dims[a] - 1);
+  WalkStart w;
+  if (!start_walk(spec, from, to, w)) return 0;
+  const double t1 = w.t1;
+  const CellIndex c = w.cell;
+  const int* step = w.step;
+  const double* t_max = w.t_max;
+  const double* t_delta = w.t_delta;
   const std::ptrdiff_t stride[3] = {1, spec.dims.x(),
                                     std::ptrdiff_t(spec.dims.x()) * spec.dims.y()};
-  int step[3];
   std::ptrdiff_t jump[3];
-  double t_max[3], t_delta[3];
-  for (int a = 0; a < 3; ++a) {
-    constexpr double inf = std::numeric_limits<double>::infinity();
-    step[a] = dir[a] > 0 ? 1 : (dir[a] < 0 ? -1 : 0);
-    jump[a] = step[a] * stride[a];
-    t_max[a] = step[a] > 0   ? (spec.origin[a] + (c[a] + 1) * s - from[a]) / dir[a]
-               : step[a] < 0 ? (spec.origin[a] + c[a] * s - from[a]) / dir[a]
-                             : inf;
-    t_delta[a] = step[a] != 0 ? std::abs(s / dir[a]) : inf;
-  }
+  for (int a = 0; a < 3; ++a) jump[a] = step[a] * stride[a];
   // Everything the loop touches lives in registers: the axis choice is selects, not branches.
   double tx = t_max[0], ty = t_max[1], tz = t_max[2];
   int cx = c.x(), cy = c.y(), cz = c.z();
