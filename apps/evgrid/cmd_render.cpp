@@ -24,7 +24,7 @@ struct RenderArgs {
   std::string out_dir = ".";
   std::vector<std::string> panoramas;
   std::vector<std::string> heights{"mouse", "knee", "eye"};
-  float threshold = 0.5f;
+  float threshold = kOccupiedAbove;
   bool no_overhead = false;
   int stride = 1, between = 1, width = 720, height = 300;
   double fps = 4.0;

@@ -11,7 +11,6 @@
 namespace evg::sim {
 namespace {
 
-constexpr double kPi = 3.141592653589793;
 const char* const kSpecFile = "--pose-noise";
 
 struct Amount {

@@ -12,7 +12,6 @@
 namespace evg::sim::simulate_detail {
 namespace {
 
-constexpr double kPi = 3.141592653589793;
 constexpr int kSheetTileWidth = 320;  // view sheets show the images at half size (640 x 480)
 
 double max_depth_m(const std::vector<RenderedImages>& images) {

@@ -8,8 +8,6 @@
 namespace evg::sim {
 namespace {
 
-constexpr double kPi = 3.141592653589793;
-
 TraverseParams seed_traverse() {
   TraverseParams t;
   t.start = Vec3(0.3, 1.0, 7.0);  // z must be ignored

@@ -11,8 +11,6 @@
 namespace evg::mapper {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 /// Mean ground-view position per traverse stop, in stop order.
 std::vector<Vec3> stop_positions(const io::Dataset& dataset) {
   std::map<int, std::pair<Vec3, int>> sums;

@@ -15,7 +15,6 @@
 namespace evg::mapper {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const Rgb8 kRed{200, 10, 10}, kBlue{10, 10, 200}, kGreen{10, 200, 10}, kYellow{220, 220, 0};
 
 GridSpec small_spec() {

@@ -82,9 +82,13 @@ enum TruthFlags : std::uint8_t {
 /// Three-way cell state from the Two Thresholds.
 enum class CellClass : std::uint8_t { kEmpty = 0, kUnknown = 1, kOccupied = 2 };
 
+/// The Two Thresholds' defaults, in log-odds (also the colour and view stages' opaque cut).
+inline constexpr float kOccupiedAbove = 0.5f;
+inline constexpr float kEmptyBelow = -0.5f;
+
 struct Thresholds {
-  float occupied = 0.5f;  ///< log-odds above this: occupied
-  float empty = -0.5f;    ///< log-odds below this: empty
+  float occupied = kOccupiedAbove;  ///< log-odds above this: occupied
+  float empty = kEmptyBelow;        ///< log-odds below this: empty
   void validate() const;
   CellClass classify(float log_odds) const {
     return log_odds > occupied ? CellClass::kOccupied

@@ -5,6 +5,8 @@
 
 namespace evg {
 
+inline constexpr double kPi = 3.14159265358979323846;
+
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;

@@ -43,12 +43,12 @@ struct ColourSourceSelection {
                                                             const ProgressFn& progress = {});
 
 struct ColourOptions {
-  float opaque_above = 0.5f;     ///< log-odds above which a cell is opaque (the upper threshold)
-  int pixel_stride = 1;          ///< paint from every n-th pixel in x and in y
-  double near_m = 0.02;          ///< cells nearer a camera than this are not painted [m]
-  double max_range_m = 30.0;     ///< cells farther than this are not painted [m]
-  bool include_overhead = true;  ///< paint from the overhead sources too
-  void validate() const;         ///< throws evg::InputError naming the field
+  float opaque_above = kOccupiedAbove;  ///< log-odds above which a cell is opaque (upper threshold)
+  int pixel_stride = 1;                 ///< paint from every n-th pixel in x and in y
+  double near_m = 0.02;                 ///< cells nearer a camera than this are not painted [m]
+  double max_range_m = 30.0;            ///< cells farther than this are not painted [m]
+  bool include_overhead = true;         ///< paint from the overhead sources too
+  void validate() const;                ///< throws evg::InputError naming the field
 };
 
 /// Running colour statistics of one cell (Welford), linear RGB in [0, 1].

@@ -16,8 +16,8 @@ struct PanoramaOptions {
   double hfov_rad = 3.14159265358979;  ///< horizontal field, centred on the heading [rad]
   double vfov_rad = 1.2566370614359;   ///< vertical field, level-centred (72 degrees) [rad]
   double max_range_m = 20.0;           ///< rays stop here [m]
-  Rgb8 background{0, 0, 0};            ///< where a ray meets no opaque cell
-  Rgb8 uncoloured{255, 0, 255};        ///< an opaque cell no image painted
+  Rgb8 background = kNoCellColour;     ///< where a ray meets no opaque cell
+  Rgb8 uncoloured = kUnpaintedColour;  ///< an opaque cell no image painted
   void validate() const;               ///< throws evg::InputError naming the field
 };
 

@@ -8,8 +8,8 @@
 namespace evg::mapper {
 
 struct PlanViewOptions {
-  Rgb8 background{0, 0, 0};      ///< a column with no opaque cell
-  Rgb8 uncoloured{255, 0, 255};  ///< a cluster none of whose cells an image painted
+  Rgb8 background = kNoCellColour;     ///< a column with no opaque cell
+  Rgb8 uncoloured = kUnpaintedColour;  ///< a cluster none of whose cells an image painted
 };
 
 /// Image of dims.x by dims.y pixels, +y up (row 0 is the column j = dims.y - 1). A pixel is the

@@ -14,13 +14,18 @@
 
 namespace evg::mapper {
 
+/// The views' colours where a ray or column meets no opaque cell, and of an opaque cell that no
+/// image painted (magenta, so that it is never mistaken for a dark surface).
+inline constexpr Rgb8 kNoCellColour{0, 0, 0};
+inline constexpr Rgb8 kUnpaintedColour{255, 0, 255};
+
 /// An evidence grid, the threshold that makes a cell opaque, and the colours of its cells.
 /// Holds references: the grid and the colours must outlive it.
 class ColouredGrid {
  public:
   /// Throws evg::ShapeError when the colours belong to a grid of another shape.
   ColouredGrid(const DenseGrid<float>& log_odds, const io::SparseColours& colours,
-               float opaque_above = 0.5f);
+               float opaque_above = kOccupiedAbove);
   [[nodiscard]] const GridSpec& spec() const { return grid_.spec(); }
   [[nodiscard]] bool opaque(const CellIndex& c) const { return grid_.at(c) > opaque_above_; }
   [[nodiscard]] const DenseGrid<float>& log_odds() const { return grid_; }
