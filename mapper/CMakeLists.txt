@@ -2,7 +2,7 @@
 # the truth; each links only the stages it may use, so a wrong include fails to build.
 find_package(octomap REQUIRED)
 find_package(NLopt REQUIRED)
-foreach(stage stereo calibrate evidence map colour views export learn testing)
+foreach(stage stereo calibrate evidence map register colour views export learn testing)
   add_subdirectory(${stage})
 endforeach()
 if(EVG_BUILD_BENCHMARKS)

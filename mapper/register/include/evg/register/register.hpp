@@ -1,0 +1,166 @@
+#pragma once
+// Grid-to-grid registration (docs/registration.md): the occupied cells of a PARTIAL evidence
+// grid are scored against a smooth, interpolated occupancy probability of a WORKING grid,
+// coarse to fine over a max-pooled pyramid, by Levenberg-Marquardt over a 6-DoF pose with a
+// robust loss (the residual of Cartographer's Ceres scan matcher: 1 - P_working(T p)).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "evg/core/grid.hpp"
+#include "evg/core/pose.hpp"
+
+namespace evg::mapper {
+
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+enum class RobustLoss { kHuber, kCauchy };
+
+/// What each sample's residual compares.
+enum class Residual {
+  /// P_partial(p) - P_working(T p), the partial's probability read at its own sample through
+  /// the same pyramid level and interpolation as the working map's: zero at the true pose for
+  /// any surface profile (the default).
+  kMatchPartial,
+  /// 1 - P_working(T p), as Cartographer's Ceres scan matcher: pulls every sample to the
+  /// nearest ridge of the smoothed working map, which lies behind a surface seen from one side.
+  kOneMinusWorking,
+};
+
+/// How the working map's probability is read between cell centres.
+enum class Interpolation {
+  kCubicBSpline,  ///< uniform cubic B-spline over 4 x 4 x 4 centres: C2, slightly smoothing
+  kCatmullRom,    ///< Catmull-Rom cubic over 4 x 4 x 4 centres: C1, through every centre
+  kTrilinear,     ///< over 2 x 2 x 2 centres: cheaper, but kinked at every centre
+};
+
+struct RegisterParams {
+  // Which cells of the partial map are scored.
+  std::size_t samples = 30000;    ///< cells of the partial map scored (the report's 30,000) [1]
+  float occupied_log_odds = 0.5f; ///< a partial cell above this is a candidate [log-odds]
+  float empty_log_odds = -0.5f;   ///< a 6-neighbour below this makes it a boundary cell [log-odds]
+  int spread_cells = 4;           ///< samples are dealt round-robin over blocks of this edge [cells]
+
+  // The working map's pyramid and the solver.
+  int levels = 3;                 ///< pyramid levels; level l has cells 2^l times the grid's [1]
+  bool blur_coarse = true;        ///< smooth the coarse levels (1-2-1 per axis) after pooling
+  Interpolation interpolation = Interpolation::kCubicBSpline;
+  Residual residual = Residual::kMatchPartial;
+  int max_iterations = 25;        ///< Levenberg-Marquardt iterations per level [1]
+  RobustLoss loss = RobustLoss::kHuber;
+  double loss_scale = 0.3;        ///< residual where the robust loss turns [probability]
+  double translation_eps = 1e-5;  ///< converged when a step moves less than this [m] ...
+  double rotation_eps = 1e-5;     ///< ... and turns less than this [rad]
+
+  // Degeneracy.
+  double weak_fraction = 0.02;  ///< a direction whose information eigenvalue is below this
+                                ///< fraction of the largest is weak (rotations scaled by the
+                                ///< samples' RMS radius, so both are in 1/m^2) [1]
+
+  /// Throws evg::InputError naming `where` and the bad key.
+  void validate(const std::string& where = "register") const;
+};
+
+/// A direction the partial map does not fix.
+struct WeakDirection {
+  Vec6 axis;           ///< unit eigenvector over (x, y, z, roll, pitch, yaw), rotations scaled
+  double ratio = 0;    ///< its eigenvalue / the largest eigenvalue [1]
+  std::string name;    ///< "x", "yaw", ... when one component holds >= 80% of it, else a mix
+};
+
+struct RegisterResult {
+  Pose T_working_partial = Pose::Identity();  ///< maps partial-grid world points into the working
+  /// J^T W J at the solution on the finest level, over the step (dt [m], dw [rad]) that moves
+  /// the partial map in the working frame and turns it about `rotation_centre` [1/m^2, 1/(m rad),
+  /// 1/rad^2]. W: the robust loss's weights.
+  Mat6 information = Mat6::Zero();
+  /// information^-1 times the residual variance (sum of weighted squared residuals over n - 6);
+  /// directions with eigenvalue below 1e-12 of the largest are given that floor [m^2, rad^2].
+  Mat6 covariance = Mat6::Zero();
+  Vec3 rotation_centre = Vec3::Zero();  ///< centroid of the samples, working frame [m]
+  Vec6 eigenvalues = Vec6::Zero();      ///< of the scaled information, ascending [1/m^2]
+  std::vector<WeakDirection> weak;      ///< empty when every direction is fixed
+  bool converged = false;   ///< the finest level's last step was below the eps
+  int iterations = 0;       ///< Levenberg-Marquardt iterations, all levels [1]
+  double seconds = 0;       ///< wall time of the optimisation (and sample selection, if done) [s]
+  std::size_t samples = 0;  ///< cells scored
+  double cost = 0;          ///< robust cost at the solution, finest level, per sample [1]
+  double mean_probability = 0;  ///< mean P_working at the samples' solution positions [1]
+};
+
+/// The working map, prepared once: per level, the occupancy probability 1 / (1 + e^-L) at the
+/// cell centres (max-pooled 2x2x2 per level, optionally smoothed), read by `interpolation`.
+/// Outside the grid: 0.5.
+class RegistrationTarget {
+ public:
+  RegistrationTarget() = default;
+  RegistrationTarget(const DenseGrid<float>& working, const RegisterParams& params);
+  RegistrationTarget(RegistrationTarget&&) noexcept = default;
+  RegistrationTarget& operator=(RegistrationTarget&&) noexcept = default;
+
+  [[nodiscard]] const GridSpec& spec() const { return spec_; }
+  [[nodiscard]] int levels() const { return int(levels_.size()); }
+  [[nodiscard]] const DenseGrid<float>& level(int l) const { return levels_[std::size_t(l)]; }
+  /// Interpolated probability at a working-frame point on level `l`, and its gradient [1/m].
+  [[nodiscard]] double probability(int l, const Vec3& p_working, Vec3* gradient = nullptr) const;
+
+ private:
+  double cubic(int l, const Vec3& p_working, Vec3* gradient) const;
+  double trilinear(int l, const Vec3& p_working, Vec3* gradient) const;
+
+  GridSpec spec_;
+  Interpolation interpolation_ = Interpolation::kCubicBSpline;
+  std::vector<DenseGrid<float>> levels_;
+};
+
+/// The informative cells of `partial`, as cell centres in its world frame: cells above the
+/// occupied threshold, first those with a 6-neighbour below the empty threshold (surfaces seen
+/// from free space), dealt round-robin over blocks of `spread_cells` (blocks in a fixed
+/// pseudo-random order) so that they spread over the volume; at most `params.samples`.
+[[nodiscard]] std::vector<Vec3> select_samples(const DenseGrid<float>& partial,
+                                               const RegisterParams& params);
+
+/// The partial map's samples and what each residual aims at.
+struct PartialSamples {
+  std::vector<Vec3> points;               ///< cell centres, partial frame [m]
+  std::vector<std::vector<float>> target; ///< per pyramid level, per point: P the residual aims at
+};
+
+/// select_samples(), then the targets: the partial's own pyramid read at each point
+/// (Residual::kMatchPartial) or 1 (kOneMinusWorking).
+[[nodiscard]] PartialSamples prepare_samples(const DenseGrid<float>& partial,
+                                             const RegisterParams& params);
+
+/// Registers prepared samples (partial frame) to a prepared working map from `T_init`.
+[[nodiscard]] RegisterResult register_samples(const RegistrationTarget& target,
+                                              const PartialSamples& samples, const Pose& T_init,
+                                              const RegisterParams& params);
+
+/// Checks the grids agree (cell size and dims; throws evg::InputError naming both names and
+/// both values), selects the samples, prepares the working map and registers.
+[[nodiscard]] RegisterResult register_grids(const DenseGrid<float>& partial,
+                                            const DenseGrid<float>& working, const Pose& T_init,
+                                            const RegisterParams& params,
+                                            const std::string& partial_name = "partial",
+                                            const std::string& working_name = "working");
+
+/// Throws evg::InputError when the grids' cell sizes or dims differ, naming both.
+void check_same_grid(const GridSpec& partial, const GridSpec& working,
+                     const std::string& partial_name, const std::string& working_name);
+
+/// Largest |A p - B p| over the points [m] (0 for none): the worst-case cell displacement.
+[[nodiscard]] double worst_displacement(const Pose& A, const Pose& B,
+                                        const std::vector<Vec3>& points);
+
+/// Centres of the cells of `grid` above `occupied_log_odds` within `radius_m` of `centre`.
+[[nodiscard]] std::vector<Vec3> occupied_cells_within(const DenseGrid<float>& grid,
+                                                      const Vec3& centre, double radius_m,
+                                                      float occupied_log_odds = 0.5f);
+
+/// Names the six pose directions: x, y, z, roll, pitch, yaw.
+[[nodiscard]] const char* direction_name(int k);
+
+}  // namespace evg::mapper

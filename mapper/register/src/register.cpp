@@ -1,0 +1,281 @@
+// Levenberg-Marquardt over a 6-DoF pose, coarse to fine: residual 1 - P_working(T p) per
+// sample, robust loss, the step (dt, dw) applied on the left about the samples' centroid.
+#include "evg/register/register.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "evg/core/error.hpp"
+
+namespace evg::mapper {
+namespace {
+
+struct Linearization {
+  Mat6 H = Mat6::Zero();  // sum w J^T J
+  Vec6 g = Vec6::Zero();  // sum w J^T r
+  double cost = 0;        // sum rho(r)
+  double weighted_sq = 0; // sum w r^2
+  double probability = 0; // sum P
+};
+
+double robust_rho(double r, const RegisterParams& p) {
+  const double s = p.loss_scale, a = std::abs(r);
+  if (p.loss == RobustLoss::kHuber) return a <= s ? 0.5 * r * r : s * (a - 0.5 * s);
+  return 0.5 * s * s * std::log1p((r * r) / (s * s));
+}
+
+double robust_weight(double r, const RegisterParams& p) {
+  const double s = p.loss_scale, a = std::abs(r);
+  if (p.loss == RobustLoss::kHuber) return a <= s ? 1.0 : s / a;
+  return 1.0 / (1.0 + (r * r) / (s * s));
+}
+
+// Cost (and, with `jacobian`, the normal equations) of the samples at pose T on `level`; the
+// rotation part of the step turns about `centre` (working frame).
+Linearization linearize(const RegistrationTarget& target, int level, const PartialSamples& s,
+                        const Pose& T, const Vec3& centre, const RegisterParams& params,
+                        bool jacobian) {
+  const Mat3 R = T.linear();
+  const Vec3 t = T.translation();
+  const std::vector<Vec3>& p = s.points;
+  const std::vector<float>& aim = s.target[std::size_t(level)];
+  return tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<std::size_t>(0, p.size(), 1024), Linearization{},
+      [&](const tbb::blocked_range<std::size_t>& r, Linearization acc) {
+        Vec3 grad;
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const Vec3 q = R * p[i] + t;
+          const double prob = target.probability(level, q, jacobian ? &grad : nullptr);
+          const double res = aim[i] - prob;
+          acc.cost += robust_rho(res, params);
+          acc.probability += prob;
+          if (!jacobian) continue;
+          const double w = robust_weight(res, params);
+          Vec6 J;
+          J.head<3>() = -grad;
+          J.tail<3>() = -(q - centre).cross(grad);
+          acc.H.selfadjointView<Eigen::Upper>().rankUpdate(J, w);
+          acc.g += w * res * J;
+          acc.weighted_sq += w * res * res;
+        }
+        return acc;
+      },
+      [](Linearization a, const Linearization& b) {
+        a.H += b.H;
+        a.g += b.g;
+        a.cost += b.cost;
+        a.weighted_sq += b.weighted_sq;
+        a.probability += b.probability;
+        return a;
+      });
+}
+
+Mat6 full(const Mat6& upper) {
+  Mat6 m = upper.selfadjointView<Eigen::Upper>();
+  return m;
+}
+
+// The step (dt, dw) about `centre`, applied on the left: q' = Exp(dw) (q - c) + c + dt.
+Pose apply_step(const Pose& T, const Vec6& d, const Vec3& centre) {
+  Pose D = Pose::Identity();
+  const Vec3 w = d.tail<3>();
+  const double angle = w.norm();
+  if (angle > 0) D.linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+  D.translation() = centre + d.head<3>() - D.linear() * centre;
+  Pose out = D * T;
+  // Keep the rotation orthonormal over many steps.
+  out.linear() = Eigen::Quaterniond(out.linear()).normalized().toRotationMatrix();
+  return out;
+}
+
+std::string weak_name(const Vec6& v) {
+  int best = 0;
+  v.cwiseAbs().maxCoeff(&best);
+  if (v[best] * v[best] >= 0.8) return direction_name(best);
+  std::string s;
+  char buf[48];
+  for (int k = 0; k < 6; ++k)
+    if (v[k] * v[k] >= 0.1) {
+      std::snprintf(buf, sizeof buf, "%s%s %.2f", s.empty() ? "" : " + ", direction_name(k),
+                    v[k] * v[k]);
+      s += buf;
+    }
+  return s;
+}
+
+// Eigen-analysis of the information with rotations scaled by the samples' RMS radius.
+void analyse(RegisterResult& out, const Linearization& lin, double radius, std::size_t n,
+             const RegisterParams& params) {
+  out.information = full(lin.H);
+  Vec6 scale;
+  scale << 1, 1, 1, 1 / radius, 1 / radius, 1 / radius;
+  const Mat6 scaled = scale.asDiagonal() * out.information * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Mat6> es(scaled);
+  out.eigenvalues = es.eigenvalues();
+  const double largest = std::max(out.eigenvalues[5], 0.0);
+  for (int k = 0; k < 6; ++k) {
+    const double ratio = largest > 0 ? out.eigenvalues[k] / largest : 0.0;
+    if (ratio >= params.weak_fraction) continue;
+    Vec6 axis = es.eigenvectors().col(k);
+    if (axis[0] + axis[1] + axis[2] + axis[3] + axis[4] + axis[5] < 0) axis = -axis;
+    out.weak.push_back({axis, ratio, weak_name(axis)});
+  }
+  // Covariance: the inverse on the unscaled information, tiny eigenvalues floored.
+  const Eigen::SelfAdjointEigenSolver<Mat6> eu(out.information);
+  const double top = std::max(eu.eigenvalues()[5], 1e-300);
+  Vec6 inv;
+  for (int k = 0; k < 6; ++k) inv[k] = 1.0 / std::max(eu.eigenvalues()[k], 1e-12 * top);
+  const double dof = n > 6 ? double(n - 6) : 1.0;
+  out.covariance = (lin.weighted_sq / dof) * eu.eigenvectors() * inv.asDiagonal() *
+                   eu.eigenvectors().transpose();
+}
+
+}  // namespace
+
+void RegisterParams::validate(const std::string& where) const {
+  auto bad = [&](const char* key, const std::string& why) {
+    throw InputError(where, 0, key, why);
+  };
+  if (samples == 0) bad("samples", "must be positive");
+  if (!(occupied_log_odds > empty_log_odds))
+    bad("occupied_log_odds", "must be above empty_log_odds");
+  if (spread_cells < 1) bad("spread_cells", "must be at least 1");
+  if (levels < 1 || levels > 8) bad("levels", "must be 1 to 8");
+  if (max_iterations < 1) bad("max_iterations", "must be positive");
+  if (!(loss_scale > 0)) bad("loss_scale", "must be positive");
+  if (!(translation_eps > 0)) bad("translation_eps", "must be positive");
+  if (!(rotation_eps > 0)) bad("rotation_eps", "must be positive");
+  if (!(weak_fraction > 0 && weak_fraction < 1)) bad("weak_fraction", "must be in (0, 1)");
+}
+
+const char* direction_name(int k) {
+  static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  return names[std::clamp(k, 0, 5)];
+}
+
+RegisterResult register_samples(const RegistrationTarget& target,
+                                const PartialSamples& samples, const Pose& T_init,
+                                const RegisterParams& params) {
+  params.validate();
+  const std::vector<Vec3>& p_partial = samples.points;
+  if (samples.target.size() < std::size_t(std::min(params.levels, target.levels())))
+    throw InputError("register", 0, "levels", "the samples were prepared for fewer levels");
+  const auto start = std::chrono::steady_clock::now();
+  RegisterResult out;
+  out.T_working_partial = T_init;
+  out.samples = p_partial.size();
+  if (p_partial.size() < 6 || target.levels() == 0)
+    throw InputError("register", 0, "samples",
+                     "the partial map has " + std::to_string(p_partial.size()) +
+                         " occupied cells; at least 6 are needed");
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : p_partial) centroid += p;
+  centroid /= double(p_partial.size());
+  double radius_sq = 0;
+  for (const Vec3& p : p_partial) radius_sq += (p - centroid).squaredNorm();
+  const double radius = std::max(std::sqrt(radius_sq / double(p_partial.size())), 1e-3);
+
+  Pose T = T_init;
+  Linearization lin;
+  const int coarsest = std::min(params.levels, target.levels()) - 1;
+  for (int level = coarsest; level >= 0; --level) {
+    double mu = 1e-4;
+    Vec3 centre = T * centroid;
+    lin = linearize(target, level, samples, T, centre, params, true);
+    bool level_converged = false;
+    for (int it = 0; it < params.max_iterations; ++it) {
+      ++out.iterations;
+      const Mat6 H = full(lin.H);
+      const double top = std::max(H.diagonal().maxCoeff(), 1e-12);
+      Mat6 A = H;
+      for (int k = 0; k < 6; ++k) A(k, k) += mu * std::max(H(k, k), 1e-6 * top);
+      const Vec6 d = -A.ldlt().solve(lin.g);
+      const Pose T_new = apply_step(T, d, centre);
+      const double cost_new =
+          linearize(target, level, samples, T_new, centre, params, false).cost;
+      // Coarse levels only need to bring the pose into the next level's basin.
+      const double loose = level > 0 ? 0.05 * target.level(level).spec().cell_size : 0.0;
+      const bool small = d.head<3>().norm() < std::max(params.translation_eps, loose) &&
+                         d.tail<3>().norm() * radius < std::max(params.rotation_eps * radius, loose);
+      if (cost_new < lin.cost) {
+        T = T_new;
+        mu = std::max(mu / 3, 1e-9);
+        centre = T * centroid;
+        lin = linearize(target, level, samples, T, centre, params, true);
+        if (small) {
+          level_converged = true;
+          break;
+        }
+      } else {
+        mu *= 5;
+        if (small || mu > 1e6) {  // no smaller step lowers the cost: a minimum
+          level_converged = true;
+          break;
+        }
+      }
+    }
+    if (level == 0) out.converged = level_converged;
+  }
+  out.T_working_partial = T;
+  out.rotation_centre = T * centroid;
+  out.cost = lin.cost / double(p_partial.size());
+  out.mean_probability = lin.probability / double(p_partial.size());
+  analyse(out, lin, radius, p_partial.size(), params);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+void check_same_grid(const GridSpec& partial, const GridSpec& working,
+                     const std::string& partial_name, const std::string& working_name) {
+  char buf[256];
+  if (partial.cell_size != working.cell_size) {
+    std::snprintf(buf, sizeof buf, "cell size %g m differs from %s's %g m", partial.cell_size,
+                  working_name.c_str(), working.cell_size);
+    throw InputError(partial_name, 0, "cell_size", buf);
+  }
+  if (partial.dims != working.dims) {
+    std::snprintf(buf, sizeof buf, "dims %dx%dx%d differ from %s's %dx%dx%d", partial.dims.x(),
+                  partial.dims.y(), partial.dims.z(), working_name.c_str(), working.dims.x(),
+                  working.dims.y(), working.dims.z());
+    throw InputError(partial_name, 0, "dims", buf);
+  }
+}
+
+RegisterResult register_grids(const DenseGrid<float>& partial, const DenseGrid<float>& working,
+                              const Pose& T_init, const RegisterParams& params,
+                              const std::string& partial_name, const std::string& working_name) {
+  params.validate();
+  check_same_grid(partial.spec(), working.spec(), partial_name, working_name);
+  const auto start = std::chrono::steady_clock::now();
+  const PartialSamples samples = prepare_samples(partial, params);
+  const RegistrationTarget target(working, params);
+  RegisterResult out = register_samples(target, samples, T_init, params);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+double worst_displacement(const Pose& A, const Pose& B, const std::vector<Vec3>& points) {
+  double worst = 0;
+  for (const Vec3& p : points) worst = std::max(worst, (A * p - B * p).norm());
+  return worst;
+}
+
+std::vector<Vec3> occupied_cells_within(const DenseGrid<float>& grid, const Vec3& centre,
+                                        double radius_m, float occupied_log_odds) {
+  std::vector<Vec3> out;
+  const GridSpec& s = grid.spec();
+  for (std::size_t n = 0; n < grid.size(); ++n) {
+    if (!(grid[n] > occupied_log_odds)) continue;
+    const Vec3 c = s.centre(s.cell_of_linear(n));
+    if ((c - centre).norm() <= radius_m) out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace evg::mapper

@@ -1,0 +1,118 @@
+// A grid registered against a rigidly moved copy of itself recovers the move: the scene's
+// evidence is evaluated analytically in both grids, so the answer is known exactly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "evg/register/register.hpp"
+#include "synthetic_grid.hpp"
+
+namespace {
+
+using evg::Pose;
+using evg::Vec3;
+using evg::mapper::RegisterParams;
+using evg::mapper::RegisterResult;
+using evg::test::Box;
+
+constexpr double kDeg = M_PI / 180.0;
+
+// 128 x 128 x 32 cells of the real maps' 2 cm: 2.56 x 2.56 x 0.64 m.
+evg::GridSpec small_spec() {
+  evg::GridSpec s;
+  s.dims = {128, 128, 32};
+  s.cell_size = 0.02;
+  s.origin = {0.0, 0.0, -0.04};
+  return s;
+}
+
+// A floor, two walls meeting in a corner and four boxes of different sizes, at odd positions
+// so that their faces fall at every offset within a cell.
+std::vector<Box> room() {
+  std::vector<Box> boxes = {{{-10, -10, -1}, {10, 10, 0}},    {{0.4, 0.4, 0}, {0.5, 4.7, 1.1}},
+                            {{0.4, 4.6, 0}, {4.7, 4.7, 1.1}}, {{1.5, 1.2, 0}, {2.1, 1.6, 0.5}},
+                            {{3.0, 2.5, 0}, {3.4, 3.3, 0.8}}, {{2.2, 3.5, 0}, {2.5, 3.8, 0.3}},
+                            {{3.8, 1.0, 0}, {4.0, 1.2, 1.1}}};
+  for (Box& b : boxes) {
+    b.lo = 0.5 * b.lo + Vec3(0.013, 0.007, 0.0);
+    b.hi = 0.5 * b.hi + Vec3(0.013, 0.007, 0.0);
+  }
+  return boxes;
+}
+
+// 5 cm and 3 degrees, turning about the middle of the grid.
+Pose the_move() {
+  const Vec3 centre(1.28, 1.28, 0.3);
+  const Vec3 axis = Vec3(0.2, 0.3, 1.0).normalized();
+  Pose R = Pose::Identity();
+  R.linear() = Eigen::AngleAxisd(3 * kDeg, axis).toRotationMatrix();
+  Pose T = Eigen::Translation3d(centre) * R * Eigen::Translation3d(-centre);
+  T.translation() += Vec3(0.03, -0.035, 0.0166);
+  return T;
+}
+
+TEST(RegisterKnownAnswer, RecoversAFiveCentimetreThreeDegreeMoveWithinTwoMillimetres) {
+  const Pose move = the_move();
+  const Vec3 seen(1.25, 1.25, 0.3);
+  const auto partial = evg::test::evidence_grid(small_spec(), room(), Pose::Identity(), seen, 1.1);
+  const auto working = evg::test::evidence_grid(small_spec(), room(), move);
+  const RegisterResult r =
+      evg::mapper::register_grids(partial, working, Pose::Identity(), RegisterParams{});
+  const auto cells = evg::mapper::occupied_cells_within(partial, seen, 5.0);
+  ASSERT_GT(cells.size(), 1000u);
+  const double before = evg::mapper::worst_displacement(Pose::Identity(), move, cells);
+  const double worst = evg::mapper::worst_displacement(r.T_working_partial, move, cells);
+  EXPECT_GT(before, 0.08);
+  EXPECT_LT(worst, 0.002) << "iterations " << r.iterations << ", translation error "
+                          << (r.T_working_partial.translation() - move.translation()).norm();
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(r.weak.empty()) << r.weak.front().name;
+}
+
+TEST(RegisterKnownAnswer, TheIdentityStaysPut) {
+  const auto grid = evg::test::evidence_grid(small_spec(), room(), Pose::Identity());
+  const RegisterResult r =
+      evg::mapper::register_grids(grid, grid, Pose::Identity(), RegisterParams{});
+  const auto cells = evg::mapper::occupied_cells_within(grid, {1.25, 1.25, 0.3}, 5.0);
+  EXPECT_LT(evg::mapper::worst_displacement(r.T_working_partial, Pose::Identity(), cells), 5e-4);
+  EXPECT_TRUE(r.converged);
+}
+
+TEST(RegisterKnownAnswer, TheInformationIsSymmetricAndTheCovarianceItsScaledInverse) {
+  const auto partial = evg::test::evidence_grid(small_spec(), room(), Pose::Identity());
+  const auto working = evg::test::evidence_grid(small_spec(), room(), the_move());
+  const RegisterResult r =
+      evg::mapper::register_grids(partial, working, Pose::Identity(), RegisterParams{});
+  EXPECT_LT((r.information - r.information.transpose()).norm(), 1e-9 * r.information.norm());
+  const evg::mapper::Mat6 product = r.information * r.covariance;
+  // information * covariance = residual variance * identity.
+  const double variance = product.trace() / 6;
+  EXPECT_GT(variance, 0);
+  EXPECT_LT((product - variance * evg::mapper::Mat6::Identity()).norm(), 1e-6 * variance);
+}
+
+TEST(SelectSamples, TakesSurfaceCellsSeenFromFreeSpaceAndSpreadsThem) {
+  const auto grid = evg::test::evidence_grid(small_spec(), room(), Pose::Identity());
+  RegisterParams p;
+  p.samples = 2000;
+  const std::vector<Vec3> s = evg::mapper::select_samples(grid, p);
+  ASSERT_EQ(s.size(), 2000u);
+  const evg::GridSpec& spec = grid.spec();
+  Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
+  for (const Vec3& c : s) {
+    const evg::CellIndex cell = spec.cell_of(c);
+    EXPECT_GT(grid.at(cell), p.occupied_log_odds);
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  // The occupied cells span the floor (0..2.56 m in x and y): so do the samples.
+  EXPECT_LT(lo.x(), 0.15);
+  EXPECT_LT(lo.y(), 0.15);
+  EXPECT_GT(hi.x(), 2.4);
+  EXPECT_GT(hi.y(), 2.4);
+  EXPECT_GT(hi.z(), 0.45);  // the walls' tops are sampled too
+  // Same grid, same samples.
+  EXPECT_EQ(evg::mapper::select_samples(grid, p), s);
+}
+
+}  // namespace
