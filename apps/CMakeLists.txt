@@ -2,8 +2,13 @@
 add_executable(evgrid
   evgrid/main.cpp evgrid/command.cpp evgrid/terminal.cpp
   evgrid/cmd_simulate.cpp evgrid/cmd_calibrate.cpp evgrid/cmd_stereo.cpp evgrid/cmd_map.cpp
-  evgrid/cmd_score.cpp evgrid/cmd_render.cpp evgrid/cmd_learn.cpp evgrid/cmd_export.cpp)
+  evgrid/cmd_score.cpp evgrid/cmd_render.cpp evgrid/cmd_learn.cpp evgrid/cmd_export.cpp
+  evgrid/cmd_register.cpp evgrid/cmd_stress_registration.cpp)
 target_link_libraries(evgrid PRIVATE evg::warnings evg::core evg::io evg::sim evg::stereo
                       evg::calibrate evg::evidence evg::map evg::colour evg::views evg::export
-                      evg::learn evg::metrics CLI11::CLI11)
+                      evg::learn evg::metrics evg::register CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
 set_target_properties(evgrid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# stress-registration draws its plot with this script (python3 and matplotlib).
+set_source_files_properties(evgrid/cmd_stress_registration.cpp PROPERTIES COMPILE_DEFINITIONS
+  EVG_PLOT_REGISTRATION="${PROJECT_SOURCE_DIR}/scripts/plot-registration")

@@ -152,6 +152,7 @@ void RegisterParams::validate(const std::string& where) const {
   if (!(translation_eps > 0)) bad("translation_eps", "must be positive");
   if (!(rotation_eps > 0)) bad("rotation_eps", "must be positive");
   if (!(weak_fraction > 0 && weak_fraction < 1)) bad("weak_fraction", "must be in (0, 1)");
+  if (!(prior_weight >= 0)) bad("prior_weight", "must not be negative");
 }
 
 const char* direction_name(int k) {
@@ -181,6 +182,23 @@ RegisterResult register_samples(const RegistrationTarget& target,
   for (const Vec3& p : p_partial) radius_sq += (p - centroid).squaredNorm();
   const double radius = std::max(std::sqrt(radius_sq / double(p_partial.size())), 1e-3);
 
+  // A weak prior toward the first guess keeps directions the samples do not fix where they
+  // were; the same stiffness on translation and on rotation at the RMS radius.
+  const double k_t = params.prior_weight * double(p_partial.size());
+  Vec6 stiffness;
+  stiffness << k_t, k_t, k_t, k_t * radius * radius, k_t * radius * radius, k_t * radius * radius;
+  auto deviation = [&](const Pose& T) {
+    Vec6 dev;
+    dev.head<3>() = T * centroid - T_init * centroid;
+    const Eigen::AngleAxisd aa(T.linear() * T_init.linear().transpose());
+    dev.tail<3>() = aa.axis() * aa.angle();
+    return dev;
+  };
+  auto prior_cost = [&](const Pose& T) {
+    const Vec6 dev = deviation(T);
+    return 0.5 * dev.dot(stiffness.asDiagonal() * dev);
+  };
+
   Pose T = T_init;
   Linearization lin;
   const int coarsest = std::min(params.levels, target.levels()) - 1;
@@ -191,19 +209,20 @@ RegisterResult register_samples(const RegistrationTarget& target,
     bool level_converged = false;
     for (int it = 0; it < params.max_iterations; ++it) {
       ++out.iterations;
-      const Mat6 H = full(lin.H);
+      const Mat6 H = Mat6(full(lin.H)) + Mat6(stiffness.asDiagonal());
       const double top = std::max(H.diagonal().maxCoeff(), 1e-12);
       Mat6 A = H;
       for (int k = 0; k < 6; ++k) A(k, k) += mu * std::max(H(k, k), 1e-6 * top);
-      const Vec6 d = -A.ldlt().solve(lin.g);
+      const Vec6 d = -A.ldlt().solve(lin.g + stiffness.asDiagonal() * deviation(T));
       const Pose T_new = apply_step(T, d, centre);
       const double cost_new =
-          linearize(target, level, samples, T_new, centre, params, false).cost;
+          linearize(target, level, samples, T_new, centre, params, false).cost + prior_cost(T_new);
+      const double cost_now = lin.cost + prior_cost(T);
       // Coarse levels only need to bring the pose into the next level's basin.
       const double loose = level > 0 ? 0.05 * target.level(level).spec().cell_size : 0.0;
       const bool small = d.head<3>().norm() < std::max(params.translation_eps, loose) &&
                          d.tail<3>().norm() * radius < std::max(params.rotation_eps * radius, loose);
-      if (cost_new < lin.cost) {
+      if (cost_new < cost_now) {
         T = T_new;
         mu = std::max(mu / 3, 1e-9);
         centre = T * centroid;

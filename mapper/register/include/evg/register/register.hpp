@@ -52,6 +52,8 @@ struct RegisterParams {
   int max_iterations = 25;        ///< Levenberg-Marquardt iterations per level [1]
   RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 0.3;        ///< residual where the robust loss turns [probability]
+  double prior_weight = 0.01;       ///< pull toward the first guess, per sample: translation
+                                  ///< [1/m^2], rotation [1/(m^2)] at the samples' RMS radius
   double translation_eps = 1e-5;  ///< converged when a step moves less than this [m] ...
   double rotation_eps = 1e-5;     ///< ... and turns less than this [rad]
 

@@ -1,0 +1,70 @@
+#pragma once
+// What `evgrid register` and `evgrid stress-registration` print and write of a registration.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "evg/register/pose_text.hpp"
+#include "evg/register/register.hpp"
+
+namespace evg::app {
+
+inline constexpr double kDegPerRad = 180.0 / M_PI;
+
+/// "roll" or "x (0.92)": every weak direction, comma-separated; "none" when all are fixed.
+inline std::string weak_text(const mapper::RegisterResult& r) {
+  if (r.weak.empty()) return "none";
+  std::string s;
+  char buf[64];
+  for (const mapper::WeakDirection& w : r.weak) {
+    std::snprintf(buf, sizeof buf, "%s%s (eigenvalue %.2g of the largest)", s.empty() ? "" : ", ",
+                  w.name.c_str(), w.ratio);
+    s += buf;
+  }
+  return s;
+}
+
+inline nlohmann::json matrix_json(const mapper::Mat6& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 6; ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < 6; ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+inline nlohmann::json pose_json(const Pose& T) {
+  const Vec3 t = T.translation();
+  const Vec3 rpy = mapper::roll_pitch_yaw(T.linear()) * kDegPerRad;
+  const Eigen::Quaterniond q(T.linear());
+  return {{"translation_m", {t.x(), t.y(), t.z()}},
+          {"roll_pitch_yaw_deg", {rpy.x(), rpy.y(), rpy.z()}},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+inline nlohmann::json result_json(const mapper::RegisterResult& r) {
+  nlohmann::json weak = nlohmann::json::array();
+  for (const mapper::WeakDirection& w : r.weak)
+    weak.push_back({{"name", w.name},
+                    {"ratio", w.ratio},
+                    {"axis", {w.axis[0], w.axis[1], w.axis[2], w.axis[3], w.axis[4], w.axis[5]}}});
+  const Vec3 c = r.rotation_centre;
+  return {{"T_working_partial", pose_json(r.T_working_partial)},
+          {"converged", r.converged},
+          {"iterations", r.iterations},
+          {"seconds", r.seconds},
+          {"samples", r.samples},
+          {"cost_per_sample", r.cost},
+          {"step_order", "dx dy dz [m], droll dpitch dyaw [rad] about rotation_centre, working frame"},
+          {"rotation_centre_m", {c.x(), c.y(), c.z()}},
+          {"information", matrix_json(r.information)},
+          {"covariance", matrix_json(r.covariance)},
+          {"scaled_eigenvalues", {r.eigenvalues[0], r.eigenvalues[1], r.eigenvalues[2],
+                                  r.eigenvalues[3], r.eigenvalues[4], r.eigenvalues[5]}},
+          {"weak_directions", weak}};
+}
+
+}  // namespace evg::app
