@@ -19,7 +19,7 @@ namespace evg::app {
 namespace {
 
 struct RegisterArgs {
-  std::string partial, working, init, json_out;
+  std::string partial, working, init, json_out, residual = "match";
   std::size_t samples = mapper::RegisterParams{}.samples;
 };
 
@@ -44,6 +44,7 @@ void print_result(const mapper::RegisterResult& r, double prepare_s, double targ
 void run_register(const RegisterArgs& a) {
   mapper::RegisterParams params;
   params.samples = a.samples;
+  params.residual = parse_residual(a.residual);
   params.validate("--samples");
   const Pose init =
       a.init.empty() ? Pose::Identity() : mapper::parse_pose_argument(a.init, "--init");
@@ -95,6 +96,7 @@ const RegisterCommand kRegister{
            ->default_val(a->samples);
        sub.add_option("--json", a->json_out,
                       "write the pose, information, covariance and weak directions here");
+       add_residual_option(sub, a->residual);
        sub.callback([a] { run_register(*a); });
      }}};
 

@@ -17,6 +17,7 @@
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
+#include "evg/io/grid_io.hpp"
 #include "evg/map/map_builder.hpp"
 #include "evg/register/register.hpp"
 #include "registration_report.hpp"
@@ -34,7 +35,8 @@ constexpr double kRadiusMetres = 5.0;     // cells within this of the rig are ju
 constexpr double kRad = M_PI / 180.0;
 
 struct StressArgs {
-  std::string dataset, calibration, out = "stress-registration", stops;
+  std::string dataset, calibration, out = "stress-registration", stops, residual = "match";
+  bool keep_maps = false;
   int trials = 3;
   std::uint64_t seed = 1;
   bool quick = false;
@@ -241,6 +243,7 @@ void run_stress(const StressArgs& a) {
   if (a.trials < 1) throw InputError("", 0, "--trials", "must be at least 1");
   mapper::RegisterParams params;
   params.samples = a.samples;
+  params.residual = parse_residual(a.residual);
   params.validate("--samples");
   const io::Dataset dataset = read_dataset_calibrated(a.dataset, a.calibration);
   const auto by_stop = views_by_stop(dataset);
@@ -289,6 +292,11 @@ void run_stress(const StressArgs& a) {
     const DenseGrid<float> working =
         mapper::build_map_from_ranges(dataset.grid, dataset.rig, others, model, options);
     info.map_seconds = seconds_since(start);
+    if (a.keep_maps) {
+      std::filesystem::create_directories(a.out);
+      io::write_grid(a.out + "/stop" + std::to_string(s) + ".evg", partial);
+      io::write_grid(a.out + "/stop" + std::to_string(s) + "-others.evg", working);
+    }
     for (std::size_t v : info.views) info.rig += dataset.views[v].T_world_rig.translation();
     info.rig /= double(info.views.size());
     const std::vector<Vec3> judged = mapper::occupied_cells_within(
@@ -345,6 +353,7 @@ void run_stress(const StressArgs& a) {
   j["quick"] = a.quick;
   j["trials_per_level"] = trials;
   j["samples"] = params.samples;
+  j["residual"] = a.residual;
   j["success_worst_displacement_m"] = kSuccessMetres;
   j["judged_radius_m"] = kRadiusMetres;
   j["hallway_axis"] = {axis.x(), axis.y(), axis.z()};
@@ -413,6 +422,10 @@ const RegisterCommand kStress{
        sub.add_option("--samples", a->samples, "cells of each partial map scored")
            ->default_val(a->samples);
        sub.add_flag("--quick", a->quick, "5 error sizes, one trial each");
+       add_residual_option(sub, a->residual);
+       sub.add_flag("--keep-maps", a->keep_maps,
+                    "also write each stop's partial and working maps (stopN.evg, "
+                    "stopN-others.evg) to --out");
        sub.callback([a] { run_stress(*a); });
      }}};
 

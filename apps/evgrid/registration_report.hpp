@@ -1,17 +1,33 @@
 #pragma once
 // What `evgrid register` and `evgrid stress-registration` print and write of a registration.
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "evg/core/error.hpp"
 #include "evg/register/pose_text.hpp"
 #include "evg/register/register.hpp"
 
 namespace evg::app {
 
 inline constexpr double kDegPerRad = 180.0 / M_PI;
+
+/// --residual: "match" (P_partial - P_working) or "one-minus" (1 - P_working, Cartographer's).
+inline mapper::Residual parse_residual(const std::string& v) {
+  if (v == "match") return mapper::Residual::kMatchPartial;
+  if (v == "one-minus") return mapper::Residual::kOneMinusWorking;
+  throw InputError("", 0, "--residual", "must be 'match' or 'one-minus', got '" + v + "'");
+}
+
+inline void add_residual_option(CLI::App& sub, std::string& residual) {
+  sub.add_option("--residual", residual,
+                 "match: P_partial - P_working through the same pyramid; one-minus: "
+                 "1 - P_working (Cartographer's)")
+      ->default_val("match");
+}
 
 /// "roll" or "x (0.92)": every weak direction, comma-separated; "none" when all are fixed.
 inline std::string weak_text(const mapper::RegisterResult& r) {
