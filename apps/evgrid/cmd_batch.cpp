@@ -3,9 +3,9 @@
 // output folder exists and whose line is recorded as finished is skipped; each job builds its
 // folder under a staging name, so a killed job never leaves a half-written one, and stale
 // staging folders of a job are removed before it runs again (docs/batch.md).
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -61,9 +61,7 @@ std::string fnv1a_hex(const std::string& s) {
   return buf;
 }
 
-std::string normal_path(const std::string& p) {
-  return fs::path(p).lexically_normal().string();
-}
+std::string normal_path(const std::string& p) { return fs::path(p).lexically_normal().string(); }
 
 std::vector<Job> read_manifest(const std::string& path) {
   std::ifstream f(path);
@@ -99,9 +97,9 @@ std::vector<Job> read_manifest(const std::string& path) {
     j.id = fnv1a_hex(j.text);
     const std::string key = normal_path(j.out);
     if (by_out.count(key))
-      throw InputError(path, number, "--out",
-                       "'" + j.out + "' is also the output of line " +
-                           std::to_string(jobs[by_out[key]].line));
+      throw InputError(
+          path, number, "--out",
+          "'" + j.out + "' is also the output of line " + std::to_string(jobs[by_out[key]].line));
     by_out[key] = jobs.size();
     jobs.push_back(j);
   }
@@ -152,11 +150,16 @@ pid_t start_job(const Job& j, const fs::path& dir, const fs::path& log, int thre
 
 const char* name(JobState s) {
   switch (s) {
-    case JobState::kSkipped: return "skipped";
-    case JobState::kDone: return "done";
-    case JobState::kFailed: return "FAILED";
-    case JobState::kBlocked: return "blocked";
-    default: return "?";
+    case JobState::kSkipped:
+      return "skipped";
+    case JobState::kDone:
+      return "done";
+    case JobState::kFailed:
+      return "FAILED";
+    case JobState::kBlocked:
+      return "blocked";
+    default:
+      return "?";
   }
 }
 
@@ -180,7 +183,8 @@ void run_batch(const BatchArgs& a) {
     }
   }
   std::printf("batch %s: %zu jobs, %zu finished before; %d at a time, %d thread%s each\n",
-              a.manifest.c_str(), jobs.size(), finished, parallel, threads, threads == 1 ? "" : "s");
+              a.manifest.c_str(), jobs.size(), finished, parallel, threads,
+              threads == 1 ? "" : "s");
   if (a.dry_run) {
     for (const auto& j : jobs)
       std::printf("  line %d %s: %s\n", j.line, j.state == JobState::kSkipped ? "skip" : "run ",
@@ -231,9 +235,8 @@ void run_batch(const BatchArgs& a) {
       j.peak_mib = usage.ru_maxrss / 1024.0;
       const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::is_directory(out_of(j));
       if (ok) {
-        io::write_atomically(marker(j).string(), [&](const std::string& tmp) {
-          std::ofstream(tmp) << j.text << "\n";
-        });
+        io::write_atomically(marker(j).string(),
+                             [&](const std::string& tmp) { std::ofstream(tmp) << j.text << "\n"; });
         j.state = JobState::kDone;
       } else {
         j.state = JobState::kFailed;
@@ -261,7 +264,8 @@ const RegisterCommand kBatch{
                       "one evgrid command line per line (paths relative to the manifest)")
            ->required();
        sub.add_option("--jobs", a->jobs, "jobs at a time (0: one per core)")->default_val(0);
-       sub.add_option("--state", a->state, "finished-job markers and logs (default MANIFEST.state)");
+       sub.add_option("--state", a->state,
+                      "finished-job markers and logs (default MANIFEST.state)");
        sub.add_flag("--dry-run", a->dry_run, "list what would run and what is finished");
        sub.callback([a] { run_batch(*a); });
      }}};

@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "command.hpp"
-#include "output_guard.hpp"
-#include "evg/io/calibration_io.hpp"
 #include "evg/calibrate/self_calibration.hpp"
+#include "evg/io/calibration_io.hpp"
+#include "output_guard.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {

@@ -5,10 +5,10 @@
 #include <memory>
 
 #include "command.hpp"
-#include "output_guard.hpp"
 #include "evg/core/error.hpp"
-#include "evg/io/grid_io.hpp"
 #include "evg/export/export.hpp"
+#include "evg/io/grid_io.hpp"
+#include "output_guard.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {

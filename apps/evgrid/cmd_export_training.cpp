@@ -27,8 +27,10 @@ void run_export_training(const ExportTrainingArgs& a) {
   std::stringstream ss(a.formats);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    if (item == "middlebury") options.middlebury = true;
-    else if (item == "kitti") options.kitti = true;
+    if (item == "middlebury")
+      options.middlebury = true;
+    else if (item == "kitti")
+      options.kitti = true;
     else
       throw InputError("", 0, "--format",
                        "unknown format '" + item + "' (middlebury, kitti, comma-separated)");
@@ -53,23 +55,25 @@ void run_export_training(const ExportTrainingArgs& a) {
   const mapper::TrainingExportResult r =
       mapper::export_training(a.dataset_dir, a.out, options, progress_printer());
   std::fprintf(stderr, "\n");
-  std::printf("wrote %s: %zu views x %zu pairs, %zu files; disparity for %.1f%% of rectified "
-              "left pixels; %.2f s (%.3f s per view)\n",
-              r.out_dir.c_str(), r.views, r.pairs, r.files,
-              r.disparity_pixels ? 100.0 * double(r.disparity_valid) / double(r.disparity_pixels)
-                                 : 0.0,
-              r.seconds, r.seconds / double(r.views));
+  std::printf(
+      "wrote %s: %zu views x %zu pairs, %zu files; disparity for %.1f%% of rectified "
+      "left pixels; %.2f s (%.3f s per view)\n",
+      r.out_dir.c_str(), r.views, r.pairs, r.files,
+      r.disparity_pixels ? 100.0 * double(r.disparity_valid) / double(r.disparity_pixels) : 0.0,
+      r.seconds, r.seconds / double(r.views));
   if (r.rendered)
     std::printf("disparity rendered from %s (it reproduces the data set's truth depth to %.1e m)\n",
                 a.scene.c_str(), r.render_check_max_m);
   else
-    std::printf("disparity resampled from the truth depth (depth edges and sub-pixel structures "
-                "left out; --scene renders them)\n");
+    std::printf(
+        "disparity resampled from the truth depth (depth edges and sub-pixel structures "
+        "left out; --scene renders them)\n");
 }
 
 const RegisterCommand kExportTraining{
     {"export-training",
-     "Export a data set's views and truth as stereo/depth training data (Middlebury, KITTI, ROS, TUM)",
+     "Export a data set's views and truth as stereo/depth training data (Middlebury, KITTI, ROS, "
+     "TUM)",
      [](CLI::App& sub) {
        auto a = std::make_shared<ExportTrainingArgs>();
        sub.add_option("dataset", a->dataset_dir, "data set directory (with truth/)")->required();

@@ -8,12 +8,12 @@
 
 #include "calibration_option.hpp"
 #include "command.hpp"
-#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
-#include "evg/learn/learn.hpp"
 #include "evg/io/ranges_io.hpp"
+#include "evg/learn/learn.hpp"
 #include "evg/stereo/stereo.hpp"
+#include "output_guard.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
@@ -44,8 +44,8 @@ std::vector<std::string> split(const std::string& list) {
 
 /// The learning views' ranges out of an `evgrid stereo` file, in learning order.
 std::vector<evg::ViewRanges> ranges_from_stereo_file(const io::Dataset& ds,
-                                                        const std::vector<std::size_t>& views,
-                                                        const std::string& path) {
+                                                     const std::vector<std::size_t>& views,
+                                                     const std::string& path) {
   std::vector<std::string> ids;
   for (std::size_t v : views) ids.push_back(ds.views[v].id);
   io::RangesFile file = io::read_ranges(path);
@@ -57,8 +57,8 @@ std::vector<evg::ViewRanges> ranges_from_stereo_file(const io::Dataset& ds,
 /// Stereo ranges of the learning views: read from the cache when resuming, else computed
 /// and cached (they do not depend on the sensor model).
 std::vector<evg::ViewRanges> learning_ranges(const io::Dataset& ds,
-                                                const std::vector<std::size_t>& views,
-                                                const std::string& cache, bool resume) {
+                                             const std::vector<std::size_t>& views,
+                                             const std::string& cache, bool resume) {
   if (resume && std::filesystem::exists(cache)) {
     io::RangesFile f = io::read_ranges(cache);
     bool same = f.views.size() == views.size();

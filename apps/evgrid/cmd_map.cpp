@@ -7,13 +7,13 @@
 
 #include "calibration_option.hpp"
 #include "command.hpp"
-#include "output_guard.hpp"
 #include "evg/core/error.hpp"
-#include "evg/io/grid_io.hpp"
-#include "evg/map/map_builder.hpp"
-#include "evg/io/ranges_io.hpp"
 #include "evg/evidence/sensor_model.hpp"
+#include "evg/io/grid_io.hpp"
+#include "evg/io/ranges_io.hpp"
+#include "evg/map/map_builder.hpp"
 #include "evg/stereo/stereo.hpp"
+#include "output_guard.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
@@ -62,8 +62,7 @@ mapper::MapStats map_from_ranges(const MapArgs& a, const io::Dataset& dataset,
   std::vector<std::string> ids;
   for (std::size_t v : views) ids.push_back(dataset.views[v].id);
   io::RangesFile file = io::read_ranges(a.ranges);
-  const std::vector<evg::ViewRanges> ranged =
-      io::take_views(file, ids, a.ranges, "--ranges");
+  const std::vector<evg::ViewRanges> ranged = io::take_views(file, ids, a.ranges, "--ranges");
   mapper::MapStats stats;
   const DenseGrid<float> grid = mapper::build_map_from_ranges(
       dataset.grid, dataset.rig, ranged, model, options, progress_printer(), &stats);
@@ -99,8 +98,8 @@ void run_map(const MapArgs& a) {
   }
   mapper::MapStats stats;
   const DenseGrid<float> grid =
-      mapper::build_map(dataset, views, mapper::stereo_view_ranger(dataset.rig, {}), model,
-                        options, progress_printer(), &stats);
+      mapper::build_map(dataset, views, mapper::stereo_view_ranger(dataset.rig, {}), model, options,
+                        progress_printer(), &stats);
   io::write_grid(a.out, grid);
   if (!a.save_model.empty()) mapper::save_sensor_model(a.save_model, model);
   print_summary(grid, stats);

@@ -29,11 +29,12 @@ void print_result(const mapper::RegisterResult& r, double prepare_s, double targ
   std::printf("T_working_partial: x %.4f y %.4f z %.4f m, roll %.3f pitch %.3f yaw %.3f deg\n",
               t.x(), t.y(), t.z(), rpy.x(), rpy.y(), rpy.z());
   const mapper::Mat6& c = r.covariance;
-  std::printf("sigma: x %.2f y %.2f z %.2f mm, roll %.3f pitch %.3f yaw %.3f deg "
-              "(about the samples' centroid)\n",
-              1e3 * std::sqrt(c(0, 0)), 1e3 * std::sqrt(c(1, 1)), 1e3 * std::sqrt(c(2, 2)),
-              kDegPerRad * std::sqrt(c(3, 3)), kDegPerRad * std::sqrt(c(4, 4)),
-              kDegPerRad * std::sqrt(c(5, 5)));
+  std::printf(
+      "sigma: x %.2f y %.2f z %.2f mm, roll %.3f pitch %.3f yaw %.3f deg "
+      "(about the samples' centroid)\n",
+      1e3 * std::sqrt(c(0, 0)), 1e3 * std::sqrt(c(1, 1)), 1e3 * std::sqrt(c(2, 2)),
+      kDegPerRad * std::sqrt(c(3, 3)), kDegPerRad * std::sqrt(c(4, 4)),
+      kDegPerRad * std::sqrt(c(5, 5)));
   std::printf("converged %s, %d iterations, %zu samples, mean P_working at the samples %.3f\n",
               r.converged ? "yes" : "no", r.iterations, r.samples, r.mean_probability);
   std::printf("time: registration %.1f ms (samples %.1f ms, working pyramid %.1f ms before it)\n",
@@ -56,9 +57,9 @@ void run_register(const RegisterArgs& a) {
   const mapper::PartialSamples samples = mapper::prepare_samples(partial, params);
   const double prepare_s = seconds_since(start);
   if (samples.points.size() < 6)
-    throw InputError(a.partial, 0, "cells",
-                     "has " + std::to_string(samples.points.size()) +
-                         " occupied cells: too few to register");
+    throw InputError(
+        a.partial, 0, "cells",
+        "has " + std::to_string(samples.points.size()) + " occupied cells: too few to register");
   start = std::chrono::steady_clock::now();
   const mapper::RegistrationTarget target(working, params);
   const double target_s = seconds_since(start);
@@ -82,13 +83,10 @@ void run_register(const RegisterArgs& a) {
 }
 
 const RegisterCommand kRegister{
-    {"register", "Align a partial evidence grid to a working grid (6-DoF pose)",
-     [](CLI::App& sub) {
+    {"register", "Align a partial evidence grid to a working grid (6-DoF pose)", [](CLI::App& sub) {
        auto a = std::make_shared<RegisterArgs>();
-       sub.add_option("partial", a->partial, "the partial map (.evg), e.g. one stop's")
-           ->required();
-       sub.add_option("working", a->working, "the working map (.evg) of the same grid")
-           ->required();
+       sub.add_option("partial", a->partial, "the partial map (.evg), e.g. one stop's")->required();
+       sub.add_option("working", a->working, "the working map (.evg) of the same grid")->required();
        sub.add_option("--init", a->init,
                       "first guess of T_working_partial: x,y,z,roll,pitch,yaw (m, deg) or a file "
                       "with one line x y z qw qx qy qz (default: identity)");

@@ -6,14 +6,14 @@
 
 #include "calibration_option.hpp"
 #include "command.hpp"
-#include "output_guard.hpp"
+#include "evg/colour/colour.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/io/image_io.hpp"
-#include "evg/colour/colour.hpp"
 #include "evg/map/map_builder.hpp"
 #include "evg/views/panorama.hpp"
 #include "evg/views/plan_view.hpp"
+#include "output_guard.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
@@ -33,7 +33,8 @@ struct RenderArgs {
 
 io::SparseColours colours_for(const RenderArgs& a, const DenseGrid<float>& grid) {
   if (a.dataset_dir.empty()) {
-    const std::string path = a.colours_path.empty() ? io::colour_companion_path(a.grid_path) : a.colours_path;
+    const std::string path =
+        a.colours_path.empty() ? io::colour_companion_path(a.grid_path) : a.colours_path;
     std::fprintf(stderr, "colours from %s\n", path.c_str());
     return io::read_colours(path);
   }
@@ -75,16 +76,14 @@ std::string panorama_path(const RenderArgs& a, std::size_t i) {
 }
 
 void run_render(const RenderArgs& a) {
-  std::vector<NamedPath> outputs{{"--colours-out", a.colours_out},
-                                 {"--runthrough", a.runthrough_dir},
-                                 {"--plan", a.plan_out}};
+  std::vector<NamedPath> outputs{
+      {"--colours-out", a.colours_out}, {"--runthrough", a.runthrough_dir}, {"--plan", a.plan_out}};
   for (std::size_t i = 0; i < a.panoramas.size(); ++i)  // --out-dir holds them beside others
     outputs.push_back({"--out-dir", panorama_path(a, i)});
-  refuse_outputs_over_inputs(outputs,
-                             {{"grid", a.grid_path},
-                              {"--dataset", a.dataset_dir},
-                              {"--calibration", a.calibration},
-                              {"--colours", a.colours_path}});
+  refuse_outputs_over_inputs(outputs, {{"grid", a.grid_path},
+                                       {"--dataset", a.dataset_dir},
+                                       {"--calibration", a.calibration},
+                                       {"--colours", a.colours_path}});
   const DenseGrid<float> grid = io::read_grid_f32(a.grid_path);
   const io::SparseColours colours = colours_for(a, grid);
   const mapper::ColouredGrid coloured(grid, colours, a.threshold);

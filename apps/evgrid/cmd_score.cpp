@@ -4,15 +4,15 @@
 #include <vector>
 
 #include "command.hpp"
-#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/ranges_io.hpp"
 #include "evg/metrics/baseline.hpp"
+#include "evg/metrics/range_score.hpp"
 #include "evg/metrics/score_inputs.hpp"
 #include "evg/metrics/score_json.hpp"
 #include "evg/metrics/score_pictures.hpp"
-#include "evg/metrics/range_score.hpp"
 #include "evg/metrics/score_report.hpp"
+#include "output_guard.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {

@@ -4,11 +4,11 @@
 #include <memory>
 
 #include "command.hpp"
-#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/sim/pose_noise.hpp"
 #include "evg/sim/scene.hpp"
 #include "evg/sim/simulate.hpp"
+#include "output_guard.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {

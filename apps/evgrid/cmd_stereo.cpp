@@ -6,12 +6,12 @@
 
 #include "calibration_option.hpp"
 #include "command.hpp"
-#include "output_guard.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
-#include "evg/map/map_builder.hpp"
 #include "evg/io/ranges_io.hpp"
+#include "evg/map/map_builder.hpp"
 #include "evg/stereo/stereo.hpp"
+#include "output_guard.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {

@@ -49,8 +49,8 @@ struct Level {
 };
 
 std::vector<Level> levels(bool quick) {
-  const std::vector<double> t_cm = quick ? std::vector<double>{0, 5, 10, 20, 30}
-                                         : std::vector<double>{0, 2, 5, 10, 15, 20, 30};
+  const std::vector<double> t_cm =
+      quick ? std::vector<double>{0, 5, 10, 20, 30} : std::vector<double>{0, 2, 5, 10, 15, 20, 30};
   std::vector<Level> out;
   for (double t : t_cm) out.push_back({t / 100.0, t / 2.0 * kRad});  // 30 cm pairs with 15 deg
   return out;
@@ -59,10 +59,14 @@ std::vector<Level> levels(bool quick) {
 enum class Family { kCombined, kTranslation, kRotation, kAxisRotation };
 const char* family_name(Family f) {
   switch (f) {
-    case Family::kCombined: return "translation+rotation";
-    case Family::kTranslation: return "translation";
-    case Family::kRotation: return "rotation";
-    case Family::kAxisRotation: return "rotation about the hallway axis";
+    case Family::kCombined:
+      return "translation+rotation";
+    case Family::kTranslation:
+      return "translation";
+    case Family::kRotation:
+      return "rotation";
+    case Family::kAxisRotation:
+      return "rotation about the hallway axis";
   }
   return "?";
 }
@@ -87,11 +91,12 @@ struct Draw {
 
 // The displacement of the partial map: turn about the rig, then shift.
 Pose displacement(Family f, const Level& l, const Vec3& rig, const Vec3& axis, Draw& d) {
-  const bool turn = f != Family::kTranslation, shift = f == Family::kCombined ||
-                                                      f == Family::kTranslation;
+  const bool turn = f != Family::kTranslation,
+             shift = f == Family::kCombined || f == Family::kTranslation;
   Vec3 w = Vec3::Zero();
-  if (turn) w = (f == Family::kAxisRotation ? axis * (d.uniform() < 0.5 ? -1 : 1) : d.direction()) *
-                l.rotation_rad;
+  if (turn)
+    w = (f == Family::kAxisRotation ? axis * (d.uniform() < 0.5 ? -1 : 1) : d.direction()) *
+        l.rotation_rad;
   const Vec3 t = shift ? Vec3(d.direction() * l.translation_m) : Vec3::Zero();
   Pose R = Pose::Identity();
   if (w.norm() > 0) R.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
@@ -176,25 +181,23 @@ nlohmann::json summary_json(const std::vector<Trial>& trials, const std::vector<
       if (n == 0) continue;
       const int judged = n - weak;
       auto pct = [](const std::vector<double>& v) {
-        return nlohmann::json{{"p50", percentile(v, 0.5)}, {"p90", percentile(v, 0.9)},
-                              {"max", percentile(v, 1.0)}};
+        return nlohmann::json{
+            {"p50", percentile(v, 0.5)}, {"p90", percentile(v, 0.9)}, {"max", percentile(v, 1.0)}};
       };
-      rows.push_back({{"family", family_name(f)},
-                      {"level", l},
-                      {"injected_translation_m", f == Family::kRotation ||
-                                                         f == Family::kAxisRotation
-                                                     ? 0.0
-                                                     : lv[l].translation_m},
-                      {"injected_rotation_deg",
-                       f == Family::kTranslation ? 0.0 : lv[l].rotation_rad / kRad},
-                      {"trials", n},
-                      {"weak", weak},
-                      {"successes", ok},
-                      {"success_rate", judged > 0 ? double(ok) / judged : NAN},
-                      {"translation_error_mm", pct(te)},
-                      {"rotation_error_deg", pct(re)},
-                      {"worst_displacement_mm", pct(we)},
-                      {"seconds", pct(secs)}});
+      rows.push_back(
+          {{"family", family_name(f)},
+           {"level", l},
+           {"injected_translation_m",
+            f == Family::kRotation || f == Family::kAxisRotation ? 0.0 : lv[l].translation_m},
+           {"injected_rotation_deg", f == Family::kTranslation ? 0.0 : lv[l].rotation_rad / kRad},
+           {"trials", n},
+           {"weak", weak},
+           {"successes", ok},
+           {"success_rate", judged > 0 ? double(ok) / judged : NAN},
+           {"translation_error_mm", pct(te)},
+           {"rotation_error_deg", pct(re)},
+           {"worst_displacement_mm", pct(we)},
+           {"seconds", pct(secs)}});
     }
   return rows;
 }
@@ -205,13 +208,12 @@ void print_table(const nlohmann::json& rows) {
   for (const auto& r : rows) {
     const double rate = r["success_rate"].is_number() ? r["success_rate"].get<double>() : NAN;
     auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
-    std::printf("%-32s %6.1f %6.1f %6d %5d %7.0f%% %8.2fmm %8.2fmm %8.2fmm %8.1f\n",
-                r["family"].get<std::string>().c_str(),
-                100 * r["injected_translation_m"].get<double>(),
-                r["injected_rotation_deg"].get<double>(), r["trials"].get<int>(),
-                r["weak"].get<int>(), 100 * rate, num(r["worst_displacement_mm"]["p50"]),
-                num(r["worst_displacement_mm"]["p90"]), num(r["translation_error_mm"]["p50"]),
-                1e3 * num(r["seconds"]["p50"]));
+    std::printf(
+        "%-32s %6.1f %6.1f %6d %5d %7.0f%% %8.2fmm %8.2fmm %8.2fmm %8.1f\n",
+        r["family"].get<std::string>().c_str(), 100 * r["injected_translation_m"].get<double>(),
+        r["injected_rotation_deg"].get<double>(), r["trials"].get<int>(), r["weak"].get<int>(),
+        100 * rate, num(r["worst_displacement_mm"]["p50"]), num(r["worst_displacement_mm"]["p90"]),
+        num(r["translation_error_mm"]["p50"]), 1e3 * num(r["seconds"]["p50"]));
   }
 }
 
@@ -248,7 +250,8 @@ void run_stress(const StressArgs& a) {
   const io::Dataset dataset = read_dataset_calibrated(a.dataset, a.calibration);
   const auto by_stop = views_by_stop(dataset);
   if (by_stop.size() < 2)
-    throw InputError(a.dataset, 0, "stops", "needs at least two stops (one partial, the rest working)");
+    throw InputError(a.dataset, 0, "stops",
+                     "needs at least two stops (one partial, the rest working)");
   const std::vector<int> stops = chosen_stops(by_stop, a.stops);
   const std::vector<Level> lv = levels(a.quick);
   const int trials = a.quick ? 1 : a.trials;
@@ -299,8 +302,8 @@ void run_stress(const StressArgs& a) {
     }
     for (std::size_t v : info.views) info.rig += dataset.views[v].T_world_rig.translation();
     info.rig /= double(info.views.size());
-    const std::vector<Vec3> judged = mapper::occupied_cells_within(
-        partial, info.rig, kRadiusMetres, params.occupied_log_odds);
+    const std::vector<Vec3> judged =
+        mapper::occupied_cells_within(partial, info.rig, kRadiusMetres, params.occupied_log_odds);
     info.judged_cells = judged.size();
     start = std::chrono::steady_clock::now();
     const mapper::PartialSamples samples = mapper::prepare_samples(partial, params);
@@ -313,7 +316,8 @@ void run_stress(const StressArgs& a) {
       std::fprintf(stderr, "stop %d: %zu occupied cells, skipped\n", s, samples.points.size());
       continue;
     }
-    info.weak_at_truth = weak_text(mapper::register_samples(target, samples, Pose::Identity(), params));
+    info.weak_at_truth =
+        weak_text(mapper::register_samples(target, samples, Pose::Identity(), params));
     for (Family f : kFamilies)
       for (std::size_t l = 0; l < lv.size(); ++l)
         for (int k = 0; k < trials; ++k) {
@@ -341,8 +345,9 @@ void run_stress(const StressArgs& a) {
           all.push_back(t);
         }
     stop_info.push_back(info);
-    std::fprintf(stderr, "stop %d: %zu views, %zu samples, %zu cells within %.0f m; weak at the "
-                         "truth: %s\n",
+    std::fprintf(stderr,
+                 "stop %d: %zu views, %zu samples, %zu cells within %.0f m; weak at the "
+                 "truth: %s\n",
                  s, info.views.size(), info.samples, info.judged_cells, kRadiusMetres,
                  info.weak_at_truth.c_str());
   }
@@ -399,8 +404,8 @@ void run_stress(const StressArgs& a) {
   write_json(json_path, j);
   print_table(rows);
   std::printf("%zu registrations, %.1f ms median, %.1f ms p90 (samples %zu); stereo %.1f s\n",
-              all.size(), 1e3 * percentile(secs, 0.5), 1e3 * percentile(secs, 0.9),
-              params.samples, stereo_s);
+              all.size(), 1e3 * percentile(secs, 0.5), 1e3 * percentile(secs, 0.9), params.samples,
+              stereo_s);
   std::printf("wrote %s\n", json_path.c_str());
   plot(json_path, a.out + "/registration.png");
 }
@@ -410,15 +415,15 @@ const RegisterCommand kStress{
      "Register each stop's partial map to the other stops' map under injected pose errors",
      [](CLI::App& sub) {
        auto a = std::make_shared<StressArgs>();
-       sub.add_option("dataset", a->dataset, "data set directory (without pose noise)")
-           ->required();
+       sub.add_option("dataset", a->dataset, "data set directory (without pose noise)")->required();
        add_calibration_option(sub, a->calibration);
        sub.add_option("--out", a->out, "directory for registration.json and registration.png")
            ->default_val(a->out);
        sub.add_option("--trials", a->trials, "trials per stop, error family and size")
            ->default_val(a->trials);
        sub.add_option("--seed", a->seed, "seed of the injected errors")->default_val(a->seed);
-       sub.add_option("--stops", a->stops, "stops to take as partial maps, e.g. 0,6,12 (default: all)");
+       sub.add_option("--stops", a->stops,
+                      "stops to take as partial maps, e.g. 0,6,12 (default: all)");
        sub.add_option("--samples", a->samples, "cells of each partial map scored")
            ->default_val(a->samples);
        sub.add_flag("--quick", a->quick, "5 error sizes, one trial each");

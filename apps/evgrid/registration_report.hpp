@@ -1,10 +1,9 @@
 #pragma once
 // What `evgrid register` and `evgrid stress-registration` print and write of a registration.
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "evg/core/error.hpp"
@@ -68,19 +67,21 @@ inline nlohmann::json result_json(const mapper::RegisterResult& r) {
                     {"ratio", w.ratio},
                     {"axis", {w.axis[0], w.axis[1], w.axis[2], w.axis[3], w.axis[4], w.axis[5]}}});
   const Vec3 c = r.rotation_centre;
-  return {{"T_working_partial", pose_json(r.T_working_partial)},
-          {"converged", r.converged},
-          {"iterations", r.iterations},
-          {"seconds", r.seconds},
-          {"samples", r.samples},
-          {"cost_per_sample", r.cost},
-          {"step_order", "dx dy dz [m], droll dpitch dyaw [rad] about rotation_centre, working frame"},
-          {"rotation_centre_m", {c.x(), c.y(), c.z()}},
-          {"information", matrix_json(r.information)},
-          {"covariance", matrix_json(r.covariance)},
-          {"scaled_eigenvalues", {r.eigenvalues[0], r.eigenvalues[1], r.eigenvalues[2],
-                                  r.eigenvalues[3], r.eigenvalues[4], r.eigenvalues[5]}},
-          {"weak_directions", weak}};
+  return {
+      {"T_working_partial", pose_json(r.T_working_partial)},
+      {"converged", r.converged},
+      {"iterations", r.iterations},
+      {"seconds", r.seconds},
+      {"samples", r.samples},
+      {"cost_per_sample", r.cost},
+      {"step_order", "dx dy dz [m], droll dpitch dyaw [rad] about rotation_centre, working frame"},
+      {"rotation_centre_m", {c.x(), c.y(), c.z()}},
+      {"information", matrix_json(r.information)},
+      {"covariance", matrix_json(r.covariance)},
+      {"scaled_eigenvalues",
+       {r.eigenvalues[0], r.eigenvalues[1], r.eigenvalues[2], r.eigenvalues[3], r.eigenvalues[4],
+        r.eigenvalues[5]}},
+      {"weak_directions", weak}};
 }
 
 }  // namespace evg::app

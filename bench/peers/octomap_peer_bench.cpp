@@ -34,7 +34,8 @@ ViewRanges peer_view(unsigned seed, int features) {
 void BM_PeerOctomapInsert(benchmark::State& state) {
   const ViewRanges view = peer_view(3, 10000);
   const auto clouds = peers::peer_clouds(view, 8.0);
-  for (auto _ : state) benchmark::DoNotOptimize(peers::octomap_peer_map(GridSpec(), clouds, 8.0).points);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(peers::octomap_peer_map(GridSpec(), clouds, 8.0).points);
   state.counters["rays/s"] = benchmark::Counter(double(state.iterations() * view.features.size()),
                                                 benchmark::Counter::kIsRate);
 }

@@ -3,10 +3,10 @@
 // cells in the air, as stereo leaves them) seen by 6 cameras of 320 x 240.
 #include <benchmark/benchmark.h>
 
+#include "colour_detail.hpp"
 #include "evg/colour/colour.hpp"
 #include "evg/views/panorama.hpp"
 #include "evg/views/plan_view.hpp"
-#include "colour_detail.hpp"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <random>
 
 #include "evg/evidence/evidence.hpp"
-#include "evg/map/map_builder.hpp"
 #include "evg/evidence/probability.hpp"
+#include "evg/map/map_builder.hpp"
 #include "evidence_reference.hpp"
 
 namespace evg::mapper {

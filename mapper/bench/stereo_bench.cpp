@@ -5,9 +5,9 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
-#include "matcher_kernel.hpp"
 #include "evg/stereo/stereo.hpp"
 #include "evg/testing/stereo_synthetic.hpp"
+#include "matcher_kernel.hpp"
 #include "matcher_reference.hpp"
 
 namespace {

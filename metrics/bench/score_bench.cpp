@@ -4,9 +4,9 @@
 
 #include <cstdint>
 
+#include "distance_transform_reference.hpp"
 #include "evg/metrics/distance_transform.hpp"
 #include "evg/metrics/grid_score.hpp"
-#include "distance_transform_reference.hpp"
 
 namespace {
 

@@ -1,11 +1,12 @@
 #include "evg/metrics/distance_transform.hpp"
-#include "distance_transform_reference.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <vector>
+
+#include "distance_transform_reference.hpp"
 
 namespace evg::metrics {
 namespace {

@@ -75,13 +75,15 @@ TEST(BatchCli, AKilledBatchLeavesNoHalfWrittenFolderAndTheNextRunFinishes) {
   // the batch and its jobs share a new process group; kill it whole once a job has begun
   // writing its staging folder (or after 20 s)
   const CliRun killed = evg::test::run_cli(
-      "setsid", "--wait bash -c '" + std::string(EVG_EVGRID) + " batch " + manifest +
-                    " --jobs 2 & for i in $(seq 400); do ls -d " + tmp.path() +
-                    "/*.partial* >/dev/null 2>&1 && break; sleep 0.05; done; kill -KILL 0'",
+      "setsid",
+      "--wait bash -c '" + std::string(EVG_EVGRID) + " batch " + manifest +
+          " --jobs 2 & for i in $(seq 400); do ls -d " + tmp.path() +
+          "/*.partial* >/dev/null 2>&1 && break; sleep 0.05; done; kill -KILL 0'",
       tmp);
   EXPECT_NE(killed.status, 0) << killed.output;
   std::string left;
-  for (const auto& e : fs::directory_iterator(tmp.path())) left += " " + e.path().filename().string();
+  for (const auto& e : fs::directory_iterator(tmp.path()))
+    left += " " + e.path().filename().string();
   std::printf("after the kill:%s\n", left.c_str());
   EXPECT_NE(left.find(".partial"), std::string::npos) << "killed before any job wrote";
   for (const char* out : {"a", "b", "ta"}) {

@@ -35,8 +35,9 @@ evg::test::TempDir* ExportTrainingCli::tmp_ = nullptr;
 
 TEST_F(ExportTrainingCli, ExportsTheChosenViewsInBothFormats) {
   const std::string out = tmp_->file("train");
-  const CliRun r = evgrid("export-training " + dataset() + " --out " + out +
-                              " --format middlebury,kitti --views 0-1", *tmp_);
+  const CliRun r = evgrid(
+      "export-training " + dataset() + " --out " + out + " --format middlebury,kitti --views 0-1",
+      *tmp_);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("2 views x 3 pairs"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("resampled"), std::string::npos) << r.output;
@@ -53,8 +54,8 @@ TEST_F(ExportTrainingCli, ExportsTheChosenViewsInBothFormats) {
 
 TEST_F(ExportTrainingCli, SceneRendersTheDisparity) {
   const std::string out = tmp_->file("rendered");
-  const CliRun r = evgrid("export-training " + dataset() + " --out " + out + " --views v003 --scene " +
-                              scene(), *tmp_);
+  const CliRun r = evgrid(
+      "export-training " + dataset() + " --out " + out + " --views v003 --scene " + scene(), *tmp_);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("disparity rendered from"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(out + "/stereo/cam0_cam1/v003/disp0.pfm"));

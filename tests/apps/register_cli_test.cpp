@@ -90,7 +90,7 @@ TEST_F(RegisterCli, StressRegistrationWritesItsTable) {
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(out + "/registration.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  EXPECT_EQ(j["stops"].size(), 4u);  // the quick hallway: 4 stops
+  EXPECT_EQ(j["stops"].size(), 4u);             // the quick hallway: 4 stops
   EXPECT_EQ(j["trials"].size(), 4u * 4u * 5u);  // stops x error families x sizes
   EXPECT_FALSE(j["summary"].empty());
   for (const auto& t : j["trials"]) {

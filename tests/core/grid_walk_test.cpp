@@ -1,9 +1,9 @@
+#include "evg/core/grid_walk.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 #include <set>
-
-#include "evg/core/grid_walk.hpp"
 
 namespace evg {
 namespace {
@@ -17,21 +17,23 @@ GridSpec unit_grid() {
 
 TEST(GridWalk, AxisAlignedSegmentVisitsEachCellOnce) {
   std::vector<CellIndex> cells;
-  walk_segment(unit_grid(), Vec3(0.5, 0.5, 0.5), Vec3(5.5, 0.5, 0.5), [&](const CellIndex& c, double, double) {
-    cells.push_back(c);
-    return true;
-  });
+  walk_segment(unit_grid(), Vec3(0.5, 0.5, 0.5), Vec3(5.5, 0.5, 0.5),
+               [&](const CellIndex& c, double, double) {
+                 cells.push_back(c);
+                 return true;
+               });
   ASSERT_EQ(cells.size(), 6u);
   for (int i = 0; i < 6; ++i) EXPECT_EQ(cells[i], CellIndex(i, 0, 0));
 }
 
 TEST(GridWalk, ClipsToTheGridAndReportsDistances) {
   double first_t = -1, last_exit = -1;
-  int n = walk_segment(unit_grid(), Vec3(-5, 0.5, 0.5), Vec3(20, 0.5, 0.5), [&](const CellIndex&, double t0, double t1) {
-    if (first_t < 0) first_t = t0;
-    last_exit = t1;
-    return true;
-  });
+  int n = walk_segment(unit_grid(), Vec3(-5, 0.5, 0.5), Vec3(20, 0.5, 0.5),
+                       [&](const CellIndex&, double t0, double t1) {
+                         if (first_t < 0) first_t = t0;
+                         last_exit = t1;
+                         return true;
+                       });
   EXPECT_EQ(n, 10);
   EXPECT_NEAR(first_t, 5.0, 1e-6);
   EXPECT_NEAR(last_exit, 15.0, 1e-6);
@@ -61,7 +63,8 @@ TEST(GridWalk, RandomSegmentsAreConnectedAndCoverEndpoints) {
     ASSERT_FALSE(cells.empty());
     EXPECT_EQ(cells.front(), s.cell_of(a));
     EXPECT_EQ(cells.back(), s.cell_of(b));
-    for (std::size_t i = 1; i < cells.size(); ++i) EXPECT_EQ((cells[i] - cells[i - 1]).cwiseAbs().sum(), 1);
+    for (std::size_t i = 1; i < cells.size(); ++i)
+      EXPECT_EQ((cells[i] - cells[i - 1]).cwiseAbs().sum(), 1);
   }
 }
 

@@ -166,8 +166,8 @@ TEST(RangedFeature, BestRangeIsRefinedToTheParabolaVertex) {
 TEST(RangedFeature, ParabolaVertexAndRunnerUp) {
   EXPECT_DOUBLE_EQ(parabola_vertex(2.0, 1.0, 4.0), -0.25);  // 0.5 (2 - 4) / 4
   EXPECT_FLOAT_EQ(parabola_vertex(4.0f, 1.0f, 2.0f), 0.25f);
-  EXPECT_EQ(parabola_vertex(9.0, 1.0, 1.0), 0.5);              // clamped to half a step
-  EXPECT_EQ(parabola_vertex(1.0, 2.0, 1.0), 0.0);              // not a minimum
+  EXPECT_EQ(parabola_vertex(9.0, 1.0, 1.0), 0.5);  // clamped to half a step
+  EXPECT_EQ(parabola_vertex(1.0, 2.0, 1.0), 0.0);  // not a minimum
   EXPECT_EQ(parabola_vertex(std::numeric_limits<float>::infinity(), 1.0f, 2.0f), 0.0f);
   RangedFeature f;
   f.costs = {3.0f, 9.0f, 1.0f, 2.0f, 8.0f, 5.0f, std::numeric_limits<float>::infinity()};

@@ -1,9 +1,10 @@
 #include "evg/metrics/distance_transform.hpp"
-#include "distance_transform_reference.hpp"
 
 #include <gtest/gtest.h>
 
 #include <random>
+
+#include "distance_transform_reference.hpp"
 
 namespace evg::metrics {
 namespace {

@@ -1,7 +1,8 @@
-// The training export held to the truth: a quick hallway data set is simulated and exported; the disparity is compared with f * B / Z of a depth image rendered afresh for the
-// rectified left camera (from the exported calib.txt and pose, not from the library), rows are
-// checked aligned by projecting the truth into the raw right camera and rectifying it with
-// OpenCV from the exported YAML, and every file is read back by OpenCV and yaml-cpp.
+// The training export held to the truth: a quick hallway data set is simulated and exported; the
+// disparity is compared with f * B / Z of a depth image rendered afresh for the rectified left
+// camera (from the exported calib.txt and pose, not from the library), rows are checked aligned by
+// projecting the truth into the raw right camera and rectifying it with OpenCV from the exported
+// YAML, and every file is read back by OpenCV and yaml-cpp.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -17,12 +18,12 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "evg/core/error.hpp"
 #include "evg/io/dataset.hpp"
 #include "evg/io/image_io.hpp"
 #include "evg/sim/render.hpp"
 #include "evg/sim/scene.hpp"
 #include "evg/sim/simulate.hpp"
-#include "evg/core/error.hpp"
 #include "evg/test/temp_dir.hpp"
 #include "evg/training/training.hpp"
 
@@ -111,19 +112,22 @@ class ExportTraining : public ::testing::Test {
     options.kitti = true;
     const evg::mapper::TrainingExportResult r =
         evg::mapper::export_training(dataset(), out(), options);
-    std::printf("exported %zu views x %zu pairs, %zu files, disparity at %.1f%% of pixels, "
-                "%.3f s per view\n", r.views, r.pairs, r.files,
-                100.0 * double(r.disparity_valid) / double(r.disparity_pixels),
-                r.seconds / double(r.views));
+    std::printf(
+        "exported %zu views x %zu pairs, %zu files, disparity at %.1f%% of pixels, "
+        "%.3f s per view\n",
+        r.views, r.pairs, r.files, 100.0 * double(r.disparity_valid) / double(r.disparity_pixels),
+        r.seconds / double(r.views));
     options.render_source = scene_path();
     options.render_depth = [](const evg::CameraModel& m, const evg::Pose& T) {
       return renderer_->render_linear(m, T, std::nullopt, scene_->projector).depth;
     };
     const evg::mapper::TrainingExportResult q =
         evg::mapper::export_training(dataset(), out_rendered(), options);
-    std::printf("rendered export: disparity at %.1f%% of pixels, %.3f s per view, render check "
-                "%.1e m\n", 100.0 * double(q.disparity_valid) / double(q.disparity_pixels),
-                q.seconds / double(q.views), q.render_check_max_m);
+    std::printf(
+        "rendered export: disparity at %.1f%% of pixels, %.3f s per view, render check "
+        "%.1e m\n",
+        100.0 * double(q.disparity_valid) / double(q.disparity_pixels), q.seconds / double(q.views),
+        q.render_check_max_m);
   }
   static void TearDownTestSuite() {
     delete renderer_;
@@ -136,7 +140,8 @@ class ExportTraining : public ::testing::Test {
   static std::string out_rendered() { return tmp_->file("training_rendered"); }
   static std::vector<std::string> pair_names() {
     std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(out() + "/stereo")) names.push_back(e.path().filename());
+    for (const auto& e : fs::directory_iterator(out() + "/stereo"))
+      names.push_back(e.path().filename());
     std::sort(names.begin(), names.end());
     return names;
   }
@@ -164,9 +169,9 @@ TEST_F(ExportTraining, WritesEveryPairOfEveryGroundViewAndNothingHalfWritten) {
   for (const auto& p : pair_names()) {
     EXPECT_EQ(view_ids(p).size(), ground) << p;
     EXPECT_EQ(read_tum(out() + "/poses/" + p + ".txt").size(), ground);
-    for (const char* f : {"im0.png", "im1.png", "im0_textured.png", "im1_textured.png",
-                          "disp0.pfm", "disp0_kitti.png", "calib.txt", "depth0.exr",
-                          "depth0_mm.png", "material0.png"})
+    for (const char* f :
+         {"im0.png", "im1.png", "im0_textured.png", "im1_textured.png", "disp0.pfm",
+          "disp0_kitti.png", "calib.txt", "depth0.exr", "depth0_mm.png", "material0.png"})
       EXPECT_TRUE(fs::exists(out() + "/stereo/" + p + "/" + view_ids(p).front() + "/" + f)) << f;
   }
   EXPECT_EQ(read_tum(out() + "/poses/rig.txt").size(), ground);
@@ -239,12 +244,12 @@ DisparityCheck check_disparity(const std::string& out_dir, const std::vector<std
   std::sort(errors.begin(), errors.end());
   k.p50 = errors[errors.size() / 2];
   k.p999 = errors[std::size_t(0.999 * double(errors.size() - 1))];
-  std::printf("%s: disparity vs f*B/Z of the freshly rendered rectified camera: %zu pixels "
-              "(%.1f%% of the rendered hits), median error %.1e px, mean %.1e, 99.9%% %.1e, max "
-              "%.1e px; %zu (%.3f%%) over 0.01 px\n",
-              fs::path(out_dir).filename().c_str(), k.compared,
-              100.0 * double(k.compared) / double(k.hits), k.p50, k.mean, k.p999, k.worst, k.off,
-              100.0 * double(k.off) / double(k.compared));
+  std::printf(
+      "%s: disparity vs f*B/Z of the freshly rendered rectified camera: %zu pixels "
+      "(%.1f%% of the rendered hits), median error %.1e px, mean %.1e, 99.9%% %.1e, max "
+      "%.1e px; %zu (%.3f%%) over 0.01 px\n",
+      fs::path(out_dir).filename().c_str(), k.compared, 100.0 * double(k.compared) / double(k.hits),
+      k.p50, k.mean, k.p999, k.worst, k.off, 100.0 * double(k.off) / double(k.compared));
   return k;
 }
 
@@ -260,7 +265,8 @@ TEST_F(ExportTraining, ResampledDisparityIsFocalTimesBaselineOverRenderedDepth) 
 
 // Rendered for the rectified camera (what --scene does): f * B / Z everywhere there is a hit.
 TEST_F(ExportTraining, RenderedDisparityIsFocalTimesBaselineOverDepthEverywhere) {
-  const DisparityCheck k = check_disparity(out_rendered(), pair_names(), *renderer_, scene_->projector);
+  const DisparityCheck k =
+      check_disparity(out_rendered(), pair_names(), *renderer_, scene_->projector);
   EXPECT_EQ(k.compared, k.hits);
   EXPECT_EQ(k.value_on_miss, 0u);
   EXPECT_EQ(k.off, 0u) << "max error " << k.worst << " px";
@@ -268,8 +274,10 @@ TEST_F(ExportTraining, RenderedDisparityIsFocalTimesBaselineOverDepthEverywhere)
   std::size_t both = 0, differ = 0;
   for (const auto& p : pair_names())
     for (const auto& id : view_ids(p)) {
-      const cv::Mat a = cv::imread(out() + "/stereo/" + p + "/" + id + "/disp0.pfm", cv::IMREAD_UNCHANGED);
-      const cv::Mat b = cv::imread(out_rendered() + "/stereo/" + p + "/" + id + "/disp0.pfm", cv::IMREAD_UNCHANGED);
+      const cv::Mat a =
+          cv::imread(out() + "/stereo/" + p + "/" + id + "/disp0.pfm", cv::IMREAD_UNCHANGED);
+      const cv::Mat b = cv::imread(out_rendered() + "/stereo/" + p + "/" + id + "/disp0.pfm",
+                                   cv::IMREAD_UNCHANGED);
       for (int v = 0; v < a.rows; ++v)
         for (int u = 0; u < a.cols; ++u) {
           if (!std::isfinite(a.at<float>(v, u))) continue;
@@ -306,75 +314,79 @@ TEST_F(ExportTraining, ARendererOfAnotherWorldIsRefused) {
 // raw right camera rectified by OpenCV with the exported YAML (K, D, R, P), at (u - d, v), d
 // the exported disparity.
 TEST_F(ExportTraining, RowsAlignInTheRectifiedRightImageByOpenCV) {
- for (const std::string& export_dir : {out(), out_rendered()}) {
-  double worst_y = 0, worst_x = 0;
-  std::size_t points = 0, with_disparity = 0, off = 0;
-  for (const auto& p : pair_names()) {
-    const std::string right = p.substr(p.find('_') + 1);
-    const YAML::Node y = YAML::LoadFile(export_dir + "/calibration/" + p + "/right.yaml");
-    const cv::Mat K = yaml_matrix(y["camera_matrix"]), D = yaml_matrix(y["distortion_coefficients"]),
-                  R = yaml_matrix(y["rectification_matrix"]), P = yaml_matrix(y["projection_matrix"]);
-    const auto rect_poses = read_tum(export_dir + "/poses/" + p + ".txt");
-    const auto right_poses = read_tum(export_dir + "/poses/" + right + ".txt");
-    for (const auto& id : view_ids(p)) {
-      const std::string dir = export_dir + "/stereo/" + p + "/" + id + "/";
-      const Calib c = read_calib(dir + "calib.txt");
-      const cv::Mat d = cv::imread(dir + "disp0.pfm", cv::IMREAD_UNCHANGED);
-      evg::CameraModel m;
-      m.width = c.width;
-      m.height = c.height;
-      m.fx = m.fy = c.f;
-      m.cx = c.cx;
-      m.cy = c.cy;
-      m.k1 = m.k2 = 0;
-      const evg::Pose T_world_rect = rect_poses.at(view_index(id));
-      const evg::ImageF Z =
-          renderer_->render_linear(m, T_world_rect, std::nullopt, scene_->projector).depth;
-      const evg::Pose T_right_rect = right_poses.at(view_index(id)).inverse() * T_world_rect;
-      std::vector<cv::Point2d> raw;
-      std::vector<cv::Point3d> at;  // u, v, disparity (NaN: none)
-      for (int v = 0; v < d.rows; v += 2) {
-        for (int u = 0; u < d.cols; u += 2) {
-          const double z = Z.at(u, v);
-          if (!(z > 0)) continue;
-          const evg::Vec3 X = T_right_rect * evg::Vec3((u - c.cx) / c.f * z, (v - c.cy) / c.f * z, z);
-          if (X.z() <= 0.05) continue;
-          std::vector<cv::Point3d> obj{{X.x(), X.y(), X.z()}};
-          std::vector<cv::Point2d> img;
-          cv::projectPoints(obj, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, img);
-          if (img[0].x < 0 || img[0].y < 0 || img[0].x > c.width - 1 || img[0].y > c.height - 1)
-            continue;  // outside the raw right image
-          raw.push_back(img[0]);
-          const float disp = d.at<float>(v, u);
-          at.emplace_back(u, v, std::isfinite(disp) ? double(disp) : std::nan(""));
+  for (const std::string& export_dir : {out(), out_rendered()}) {
+    double worst_y = 0, worst_x = 0;
+    std::size_t points = 0, with_disparity = 0, off = 0;
+    for (const auto& p : pair_names()) {
+      const std::string right = p.substr(p.find('_') + 1);
+      const YAML::Node y = YAML::LoadFile(export_dir + "/calibration/" + p + "/right.yaml");
+      const cv::Mat K = yaml_matrix(y["camera_matrix"]),
+                    D = yaml_matrix(y["distortion_coefficients"]),
+                    R = yaml_matrix(y["rectification_matrix"]),
+                    P = yaml_matrix(y["projection_matrix"]);
+      const auto rect_poses = read_tum(export_dir + "/poses/" + p + ".txt");
+      const auto right_poses = read_tum(export_dir + "/poses/" + right + ".txt");
+      for (const auto& id : view_ids(p)) {
+        const std::string dir = export_dir + "/stereo/" + p + "/" + id + "/";
+        const Calib c = read_calib(dir + "calib.txt");
+        const cv::Mat d = cv::imread(dir + "disp0.pfm", cv::IMREAD_UNCHANGED);
+        evg::CameraModel m;
+        m.width = c.width;
+        m.height = c.height;
+        m.fx = m.fy = c.f;
+        m.cx = c.cx;
+        m.cy = c.cy;
+        m.k1 = m.k2 = 0;
+        const evg::Pose T_world_rect = rect_poses.at(view_index(id));
+        const evg::ImageF Z =
+            renderer_->render_linear(m, T_world_rect, std::nullopt, scene_->projector).depth;
+        const evg::Pose T_right_rect = right_poses.at(view_index(id)).inverse() * T_world_rect;
+        std::vector<cv::Point2d> raw;
+        std::vector<cv::Point3d> at;  // u, v, disparity (NaN: none)
+        for (int v = 0; v < d.rows; v += 2) {
+          for (int u = 0; u < d.cols; u += 2) {
+            const double z = Z.at(u, v);
+            if (!(z > 0)) continue;
+            const evg::Vec3 X =
+                T_right_rect * evg::Vec3((u - c.cx) / c.f * z, (v - c.cy) / c.f * z, z);
+            if (X.z() <= 0.05) continue;
+            std::vector<cv::Point3d> obj{{X.x(), X.y(), X.z()}};
+            std::vector<cv::Point2d> img;
+            cv::projectPoints(obj, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, img);
+            if (img[0].x < 0 || img[0].y < 0 || img[0].x > c.width - 1 || img[0].y > c.height - 1)
+              continue;  // outside the raw right image
+            raw.push_back(img[0]);
+            const float disp = d.at<float>(v, u);
+            at.emplace_back(u, v, std::isfinite(disp) ? double(disp) : std::nan(""));
+          }
         }
+        std::vector<cv::Point2d> rect;
+        cv::undistortPoints(
+            raw, rect, K, D, R, P,
+            cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
+        for (std::size_t i = 0; i < rect.size(); ++i) {
+          worst_y = std::max(worst_y, std::abs(rect[i].y - at[i].y));
+          if (std::isnan(at[i].z)) continue;
+          const double ex = std::abs(rect[i].x - (at[i].x - at[i].z));
+          off += ex > 0.01;
+          if (ex <= 0.01) worst_x = std::max(worst_x, ex);
+          ++with_disparity;
+        }
+        points += rect.size();
       }
-      std::vector<cv::Point2d> rect;
-      cv::undistortPoints(raw, rect, K, D, R, P,
-                          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
-      for (std::size_t i = 0; i < rect.size(); ++i) {
-        worst_y = std::max(worst_y, std::abs(rect[i].y - at[i].y));
-        if (std::isnan(at[i].z)) continue;
-        const double ex = std::abs(rect[i].x - (at[i].x - at[i].z));
-        off += ex > 0.01;
-        if (ex <= 0.01) worst_x = std::max(worst_x, ex);
-        ++with_disparity;
-      }
-      points += rect.size();
+    }
+    std::printf(
+        "%s: rows: %zu truth points, max |y_right - y_left| %.2e px; %zu with "
+        "disparity, |x_right - (u - d)| over 0.01 px at %zu, max %.2e px among the rest\n",
+        fs::path(export_dir).filename().c_str(), points, worst_y, with_disparity, off, worst_x);
+    ASSERT_GT(points, 1000u);
+    EXPECT_LT(worst_y, 0.5);
+    if (export_dir == out_rendered()) {
+      EXPECT_EQ(off, 0u);
+    } else {
+      EXPECT_LT(double(off), 0.002 * double(with_disparity));  // sub-pixel structures
     }
   }
-  std::printf("%s: rows: %zu truth points, max |y_right - y_left| %.2e px; %zu with "
-              "disparity, |x_right - (u - d)| over 0.01 px at %zu, max %.2e px among the rest\n",
-              fs::path(export_dir).filename().c_str(), points, worst_y, with_disparity, off,
-              worst_x);
-  ASSERT_GT(points, 1000u);
-  EXPECT_LT(worst_y, 0.5);
-  if (export_dir == out_rendered()) {
-    EXPECT_EQ(off, 0u);
-  } else {
-    EXPECT_LT(double(off), 0.002 * double(with_disparity));  // sub-pixel structures
-  }
- }
 }
 
 // OpenCV's own rectification from the exported YAML gives the exported images.
@@ -385,12 +397,15 @@ TEST_F(ExportTraining, RectifiedImagesMatchOpenCVRemapOfTheRawOnes) {
     for (int side = 0; side < 2; ++side) {
       const YAML::Node y =
           YAML::LoadFile(out() + "/calibration/" + p + (side ? "/right.yaml" : "/left.yaml"));
-      const cv::Mat K = yaml_matrix(y["camera_matrix"]), D = yaml_matrix(y["distortion_coefficients"]),
-                    R = yaml_matrix(y["rectification_matrix"]), P = yaml_matrix(y["projection_matrix"]);
+      const cv::Mat K = yaml_matrix(y["camera_matrix"]),
+                    D = yaml_matrix(y["distortion_coefficients"]),
+                    R = yaml_matrix(y["rectification_matrix"]),
+                    P = yaml_matrix(y["projection_matrix"]);
       const cv::Mat raw = cv::imread(out() + "/views/" + id + "/" + (side ? right : left) + ".png",
                                      cv::IMREAD_UNCHANGED);
-      const cv::Mat mine = cv::imread(out() + "/stereo/" + p + "/" + id + (side ? "/im1.png" : "/im0.png"),
-                                      cv::IMREAD_UNCHANGED);
+      const cv::Mat mine =
+          cv::imread(out() + "/stereo/" + p + "/" + id + (side ? "/im1.png" : "/im0.png"),
+                     cv::IMREAD_UNCHANGED);
       ASSERT_FALSE(raw.empty());
       ASSERT_EQ(mine.size(), raw.size());
       cv::Mat mapx, mapy, theirs;
@@ -403,11 +418,13 @@ TEST_F(ExportTraining, RectifiedImagesMatchOpenCVRemapOfTheRawOnes) {
           const float x = mapx.at<float>(v, u), yy = mapy.at<float>(v, u);
           if (x < 1 || yy < 1 || x > raw.cols - 2 || yy > raw.rows - 2) continue;
           for (int ch = 0; ch < 3; ++ch)
-            sum += std::abs(int(mine.at<cv::Vec3b>(v, u)[ch]) - int(theirs.at<cv::Vec3b>(v, u)[ch]));
+            sum +=
+                std::abs(int(mine.at<cv::Vec3b>(v, u)[ch]) - int(theirs.at<cv::Vec3b>(v, u)[ch]));
           ++n;
         }
       ASSERT_GT(n, std::size_t(raw.total() / 2)) << p;
-      EXPECT_LT(sum / double(3 * n), 1.0) << p << " side " << side << ": mean grey-level difference";
+      EXPECT_LT(sum / double(3 * n), 1.0)
+          << p << " side " << side << ": mean grey-level difference";
     }
   }
 }
@@ -458,9 +475,9 @@ TEST_F(ExportTraining, OpenCVReadsEveryImageAndTheEncodingsAgree) {
 TEST_F(ExportTraining, RosYamlParsesWithTheTrueCalibration) {
   const evg::io::DatasetTruth truth = evg::io::read_truth(dataset());
   auto check_keys = [](const YAML::Node& y, const std::string& where) {
-    for (const char* k : {"image_width", "image_height", "camera_name", "camera_matrix",
-                          "distortion_model", "distortion_coefficients", "rectification_matrix",
-                          "projection_matrix"})
+    for (const char* k :
+         {"image_width", "image_height", "camera_name", "camera_matrix", "distortion_model",
+          "distortion_coefficients", "rectification_matrix", "projection_matrix"})
       EXPECT_TRUE(y[k]) << where << ": " << k;
     EXPECT_EQ(y["distortion_model"].as<std::string>(), "plumb_bob") << where;
     EXPECT_EQ(y["camera_matrix"]["rows"].as<int>(), 3);
@@ -496,7 +513,8 @@ TEST_F(ExportTraining, RosYamlParsesWithTheTrueCalibration) {
 }
 
 TEST_F(ExportTraining, RefusesAnOutputInsideTheDataSetNamingIt) {
-  for (const std::string& bad : {dataset() + "/training", dataset(), dataset() + "/", tmp_->path()}) {
+  for (const std::string& bad :
+       {dataset() + "/training", dataset(), dataset() + "/", tmp_->path()}) {
     try {
       (void)evg::mapper::export_training(dataset(), bad, {});
       ADD_FAILURE() << bad << " was accepted";

@@ -39,8 +39,7 @@ fs::path absolute_clean(const std::string& p) {
 class Staging {
  public:
   explicit Staging(const fs::path& final_dir)
-      : final_(final_dir),
-        staging_(final_dir.string() + ".partial-" + std::to_string(::getpid())) {
+      : final_(final_dir), staging_(final_dir.string() + ".partial-" + std::to_string(::getpid())) {
     std::error_code ec;
     fs::remove_all(staging_, ec);
     fs::create_directories(staging_, ec);
@@ -60,10 +59,12 @@ class Staging {
     fs::remove_all(old, ec);
     if (fs::exists(final_)) {
       fs::rename(final_, old, ec);
-      if (ec) throw IoError(final_.string(), "cannot move the previous output aside: " + ec.message());
+      if (ec)
+        throw IoError(final_.string(), "cannot move the previous output aside: " + ec.message());
     }
     fs::rename(staging_, final_, ec);
-    if (ec) throw IoError(final_.string(), "cannot move the finished output into place: " + ec.message());
+    if (ec)
+      throw IoError(final_.string(), "cannot move the finished output into place: " + ec.message());
     fs::remove_all(old, ec);
     committed_ = true;
   }
@@ -105,7 +106,8 @@ std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& 
        "FRAMES: camera optical frame x right, y down, z forward (OpenCV). Rig (body) frame x\n"
        "forward, y left, z up. World z up. Poses are T_world_X: p_world = T * p_X.\n"
        "DEPTH is z-depth along the camera's optical axis, NOT distance along the ray.\n\n"
-       "views/VIEW/CAMERA.png            raw image, 8-bit RGB, regular light (as rendered: distortion,\n"
+       "views/VIEW/CAMERA.png            raw image, 8-bit RGB, regular light (as rendered: "
+       "distortion,\n"
        "                                 gamma, noise, blur)\n";
   if (textured)
     s << "views/VIEW/CAMERA_textured.png   raw image lit by the rig's texture projector\n";
@@ -117,10 +119,12 @@ std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& 
        "calibration/rig_cameras.txt      T_rig_camera per camera: name tx ty tz qx qy qz qw\n"
        "calibration/PAIR/left.yaml, right.yaml  ROS stereo YAML of the rectified pair (raw K, D;\n"
        "                                 R raw -> rectified; P, right P[0][3] = -f * B)\n"
-       "poses/rig.txt                    TUM trajectory of T_world_rig (timestamp tx ty tz qx qy qz qw)\n"
+       "poses/rig.txt                    TUM trajectory of T_world_rig (timestamp tx ty tz qx qy "
+       "qz qw)\n"
        "poses/CAMERA.txt                 TUM trajectory of T_world_camera (camera optical frame)\n"
        "poses/PAIR.txt                   TUM trajectory of the pair's rectified left camera\n"
-       "                                 TIMESTAMP = the view's index in the data set [s]; no real time\n\n"
+       "                                 TIMESTAMP = the view's index in the data set [s]; no real "
+       "time\n\n"
        "stereo/PAIR/VIEW/                one Middlebury-style scene per pair and view:\n"
        "  im0.png, im1.png               rectified left / right, 8-bit RGB, regular light; black\n"
        "                                 where the raw image does not reach\n";
@@ -129,15 +133,20 @@ std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& 
        "                                 endian (scale -1), rows bottom to top, +inf = no value\n";
   if (kitti)
     s << "  disp0_kitti.png                uint16 PNG, round(d * 256), 0 = no value (KITTI)\n";
-  s << "  depth0.exr                     float32 z-depth in the rectified left frame [m], 0 = none\n"
+  s << "  depth0.exr                     float32 z-depth in the rectified left frame [m], 0 = "
+       "none\n"
        "  depth0_mm.png                  uint16 the same in mm (REP 118), 0 = no value\n"
-       "  material0.png                  uint8 material id of the rectified left pixel, 255 = none\n"
+       "  material0.png                  uint8 material id of the rectified left pixel, 255 = "
+       "none\n"
        "  calib.txt                      Middlebury: cam0, cam1, doffs = 0, baseline [mm], width,\n"
-       "                                 height, ndisp, isint, vmin, vmax; Z = baseline * f / (d + doffs)\n\n"
+       "                                 height, ndisp, isint, vmin, vmax; Z = baseline * f / (d + "
+       "doffs)\n\n"
        "DISPARITY SOURCE: ";
   if (!rendered.empty())
-    s << "rendered for each rectified left camera from " << rendered << ": d = f * B / Z\n"
-         "exactly (float32) wherever the ray hits something; no value only where it hits nothing.\n";
+    s << "rendered for each rectified left camera from " << rendered
+      << ": d = f * B / Z\n"
+         "exactly (float32) wherever the ray hits something; no value only where it hits "
+         "nothing.\n";
   else
     s << "resampled from the raw truth depth of the left camera (inverse depth\n"
          "interpolated). NO VALUE also marks depth edges: where the raw pixels around a\n"
@@ -150,8 +159,8 @@ std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& 
        "instance segmentation images.\n\nPAIRS (left_right: baseline, rectified f, cx, cy):\n";
   for (const auto& p : pairs)
     s << "  " << p.name << ": B = " << p.baseline_m << " m, f = " << p.rectified.fx
-      << " px, cx = " << p.rectified.cx << ", cy = " << p.rectified.cy << ", "
-      << p.rectified.width << " x " << p.rectified.height << "\n";
+      << " px, cx = " << p.rectified.cx << ", cy = " << p.rectified.cy << ", " << p.rectified.width
+      << " x " << p.rectified.height << "\n";
   return s.str();
 }
 
@@ -160,8 +169,7 @@ std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& 
 void TrainingExportOptions::validate() const {
   if (!middlebury && !kitti)
     throw InputError("", 0, "--format", "name at least one of middlebury, kitti");
-  if (!(edge_tolerance_px > 0))
-    throw InputError("", 0, "edge_tolerance_px", "must be positive");
+  if (!(edge_tolerance_px > 0)) throw InputError("", 0, "edge_tolerance_px", "must be positive");
 }
 
 TrainingExportResult export_training(const std::string& dataset_dir, const std::string& out_dir,
@@ -172,8 +180,9 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
   const fs::path ds_path = absolute_clean(dataset_dir);
   const fs::path out_path = absolute_clean(out_dir);
   if (within(out_path, ds_path))
-    throw InputError(out_dir, 0, "--out",
-                     "lies inside (or is) the data set " + dataset_dir + "; choose a folder outside it");
+    throw InputError(
+        out_dir, 0, "--out",
+        "lies inside (or is) the data set " + dataset_dir + "; choose a folder outside it");
   if (within(ds_path, out_path))
     throw InputError(out_dir, 0, "--out",
                      "holds the data set " + dataset_dir + ", which replacing it would delete");
@@ -189,7 +198,8 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
   }
   for (std::size_t v : views) {
     if (v >= ds.views.size())
-      throw InputError(dataset_dir, 0, "--views", "view index " + std::to_string(v) + " out of range");
+      throw InputError(dataset_dir, 0, "--views",
+                       "view index " + std::to_string(v) + " out of range");
     if (ds.views[v].kind != io::ViewKind::kGround)
       throw InputError(dataset_dir, 0, "--views",
                        ds.views[v].id + " is an overhead view; export-training takes ground views");
@@ -207,8 +217,8 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
     const std::size_t v0 = views.front();
     for (std::size_t c = 0; c < rig.size(); ++c) {
       const ImageF truth_depth = io::read_image_f32(ds.path(truth.views[v0].depth.at(c)));
-      const ImageF mine =
-          options.render_depth(rig.cameras[c].model, rig.T_world_camera(truth.views[v0].T_world_rig, c));
+      const ImageF mine = options.render_depth(rig.cameras[c].model,
+                                               rig.T_world_camera(truth.views[v0].T_world_rig, c));
       std::size_t differ = 0;
       for (std::size_t i = 0; i < truth_depth.data.size() && i < mine.data.size(); ++i) {
         const double d = std::abs(double(truth_depth.data[i]) - double(mine.data[i]));
@@ -238,9 +248,8 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
       "# T_rig_camera (camera optical frame -> rig body frame): name tx ty tz qx qy qz qw\n";
   for (std::size_t c = 0; c < rig.size(); ++c) {
     const RigCamera& cam = rig.cameras[c];
-    detail::write_ros_camera_yaml((root / "calibration" / (cam.name + ".yaml")).string(),
-                                  cam.name, cam.model, Mat3::Identity(),
-                                  projection(cam.model, 0.0));
+    detail::write_ros_camera_yaml((root / "calibration" / (cam.name + ".yaml")).string(), cam.name,
+                                  cam.model, Mat3::Identity(), projection(cam.model, 0.0));
     rig_txt += cam.name + " " + detail::tum_line(0, cam.T_rig_camera).substr(9);
     result.files += 1;
   }
@@ -251,16 +260,17 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
     detail::write_ros_camera_yaml((root / "calibration" / p.name / "left.yaml").string(),
                                   rig.cameras[p.left].name, rig.cameras[p.left].model,
                                   p.R_left_rect.transpose(), projection(p.rectified, 0.0));
-    detail::write_ros_camera_yaml(
-        (root / "calibration" / p.name / "right.yaml").string(), rig.cameras[p.right].name,
-        rig.cameras[p.right].model, p.R_right_rect.transpose(),
-        projection(p.rectified, -p.rectified.fx * p.baseline_m));
+    detail::write_ros_camera_yaml((root / "calibration" / p.name / "right.yaml").string(),
+                                  rig.cameras[p.right].name, rig.cameras[p.right].model,
+                                  p.R_right_rect.transpose(),
+                                  projection(p.rectified, -p.rectified.fx * p.baseline_m));
     result.files += 2;
   }
 
   // poses
   make_dir(root / "poses");
-  std::string rig_poses, header = "# timestamp tx ty tz qx qy qz qw (TUM); timestamp = view index\n";
+  std::string rig_poses,
+      header = "# timestamp tx ty tz qx qy qz qw (TUM); timestamp = view index\n";
   std::vector<std::string> cam_poses(rig.size(), header), pair_poses(pairs.size(), header);
   rig_poses = "# T_world_rig, true\n" + header;
   for (std::size_t v : views) {
@@ -276,9 +286,9 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
     detail::write_text((root / "poses" / (rig.cameras[c].name + ".txt")).string(),
                        "# T_world_camera of " + rig.cameras[c].name + ", true\n" + cam_poses[c]);
   for (std::size_t p = 0; p < pairs.size(); ++p)
-    detail::write_text((root / "poses" / (pairs[p].name + ".txt")).string(),
-                       "# T_world of the rectified left camera of " + pairs[p].name + ", true\n" +
-                           pair_poses[p]);
+    detail::write_text(
+        (root / "poses" / (pairs[p].name + ".txt")).string(),
+        "# T_world of the rectified left camera of " + pairs[p].name + ", true\n" + pair_poses[p]);
   result.files += 1 + rig.size() + pairs.size();
 
   std::string material_names = "MATERIAL IDS (material images):\n";
@@ -286,8 +296,8 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
     material_names += "  " + std::to_string(m) + " " + truth.material_names[m] + "\n";
   detail::write_text((root / "README").string(),
                      readme(ds, pairs, views.size(), textured, options.kitti,
-                            options.render_depth ? options.render_source : "") + "\n" +
-                         material_names);
+                            options.render_depth ? options.render_source : "") +
+                         "\n" + material_names);
   result.files += 1;
 
   for (std::size_t n = 0; n < views.size(); ++n) {
@@ -308,7 +318,8 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
       }
       raw[c].depth = io::read_image_f32(ds.path(tv.depth.at(c)));
       copy(ds.path(tv.depth.at(c)), vdir / (name + "_depth.exr"));
-      detail::write_png16((vdir / (name + "_depth_mm.png")).string(), detail::depth_to_mm(raw[c].depth));
+      detail::write_png16((vdir / (name + "_depth_mm.png")).string(),
+                          detail::depth_to_mm(raw[c].depth));
       raw[c].material = io::read_image_u8(ds.path(tv.material.at(c)));
       copy(ds.path(tv.material.at(c)), vdir / (name + "_material.png"));
       result.files += 4;
@@ -319,9 +330,9 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
       ImageF rendered;
       if (options.render_depth)
         rendered = options.render_depth(p.rectified, truth.views[v].T_world_rig * p.T_rig_rect);
-      const RectifiedPair r = rectify_view(p, rig, raw[p.left], raw[p.right],
-                                           options.edge_tolerance_px,
-                                           options.render_depth ? &rendered : nullptr);
+      const RectifiedPair r =
+          rectify_view(p, rig, raw[p.left], raw[p.right], options.edge_tolerance_px,
+                       options.render_depth ? &rendered : nullptr);
       io::write_png((pdir / "im0.png").string(), r.left);
       io::write_png((pdir / "im1.png").string(), r.right);
       if (textured) {
@@ -347,8 +358,7 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
     if (progress) progress("export", n + 1, views.size());
   }
   staging.commit();
-  result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

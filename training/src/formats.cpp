@@ -47,8 +47,7 @@ ImageF read_pfm(const std::string& path) {
 namespace detail {
 
 void write_png16(const std::string& path, const Image<std::uint16_t>& image) {
-  cv::Mat m(image.height, image.width, CV_16UC1,
-            const_cast<std::uint16_t*>(image.data.data()));
+  cv::Mat m(image.height, image.width, CV_16UC1, const_cast<std::uint16_t*>(image.data.data()));
   bool ok = false;
   try {
     ok = cv::imwrite(path, m);

@@ -143,9 +143,8 @@ RectifiedPair rectify_view(const PairRectification& pair, const Rig& rig,
     throw ShapeError("training export: the left depth image does not match the calibration");
   const bool textured = !left.textured.empty() && !right.textured.empty();
   const CameraModel& m = pair.rectified;
-  if (rendered_depth &&
-      (rendered_depth->width != m.width || rendered_depth->height != m.height ||
-       rendered_depth->channels != 1))
+  if (rendered_depth && (rendered_depth->width != m.width || rendered_depth->height != m.height ||
+                         rendered_depth->channels != 1))
     throw ShapeError("training export: the rendered depth does not match the rectified camera");
   const int w = m.width, h = m.height;
   const double fB = m.fx * pair.baseline_m;

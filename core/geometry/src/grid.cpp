@@ -9,8 +9,8 @@ namespace evg {
 void GridSpec::validate(const std::string& where) const {
   for (int a = 0; a < 3; ++a)
     if (dims[a] <= 0 || dims[a] > 4096)
-      throw InputError(where, 0, "dims", "each dimension must be in 1..4096, got " +
-                                             std::to_string(dims[a]));
+      throw InputError(where, 0, "dims",
+                       "each dimension must be in 1..4096, got " + std::to_string(dims[a]));
   if (cell_count() > (std::size_t(1) << 31))
     throw InputError(where, 0, "dims", "more than 2^31 cells");
   if (!(cell_size > 0) || !std::isfinite(cell_size))
@@ -30,7 +30,8 @@ CellIndex GridSpec::cell_of(const Vec3& p) const {
 
 void Thresholds::validate() const {
   if (!(empty <= occupied))
-    throw InputError("thresholds", 0, "empty", "the empty threshold must not exceed the occupied one");
+    throw InputError("thresholds", 0, "empty",
+                     "the empty threshold must not exceed the occupied one");
 }
 
 ColumnCluster largest_cluster(const DenseGrid<float>& grid, int i, int j, float above) {

@@ -13,8 +13,8 @@ namespace evg::io {
 std::string temp_path_for(const std::string& path) {
   const fs::path p(path);
   const std::string stem = p.filename().string();
-  return (p.parent_path() / ("." + stem + ".tmp" + std::to_string(::getpid()) +
-                             p.extension().string()))
+  return (p.parent_path() /
+          ("." + stem + ".tmp" + std::to_string(::getpid()) + p.extension().string()))
       .string();
 }
 

@@ -37,9 +37,9 @@ void check_schema(const json& j, const std::string& file, const char* format) {
     throw InputError(file, 0, "format", std::string("is not '") + format + "'");
   const int v = get<int>(j, "schema_version", file, "");
   if (v != kDatasetSchemaVersion)
-    throw InputError(file, 0, "schema_version",
-                     "is " + std::to_string(v) + "; this build reads " +
-                         std::to_string(kDatasetSchemaVersion));
+    throw InputError(
+        file, 0, "schema_version",
+        "is " + std::to_string(v) + "; this build reads " + std::to_string(kDatasetSchemaVersion));
 }
 
 ViewKind kind_from(const std::string& s, const std::string& file, const std::string& where) {
@@ -51,8 +51,9 @@ ViewKind kind_from(const std::string& s, const std::string& file, const std::str
 void check_per_camera(const std::vector<std::string>& v, std::size_t n, const std::string& file,
                       const std::string& key) {
   if (!v.empty() && v.size() != n)
-    throw InputError(file, 0, key, "lists " + std::to_string(v.size()) + " images for " +
-                                       std::to_string(n) + " cameras");
+    throw InputError(
+        file, 0, key,
+        "lists " + std::to_string(v.size()) + " images for " + std::to_string(n) + " cameras");
 }
 
 }  // namespace
@@ -77,7 +78,8 @@ Dataset read_dataset(const std::string& dir) {
     r.kind = kind_from(get<std::string>(v, "kind", file, where), file, where);
     r.stop = get<int>(v, "stop", file, where);
     r.heading_rad = get<double>(v, "heading_rad", file, where);
-    r.T_world_rig = detail::pose_from_json(get<json>(v, "T_world_rig", file, where), file, where + ".T_world_rig");
+    r.T_world_rig = detail::pose_from_json(get<json>(v, "T_world_rig", file, where), file,
+                                           where + ".T_world_rig");
     r.textured = get<std::vector<std::string>>(v, "textured", file, where);
     r.plain = get<std::vector<std::string>>(v, "plain", file, where);
     check_per_camera(r.textured, d.rig.size(), file, where + ".textured");
@@ -162,21 +164,20 @@ void write_truth(const std::string& dir, const DatasetTruth& t) {
                      {"T_world_rig", detail::to_json(v.T_world_rig)},
                      {"depth", v.depth},
                      {"material", v.material}});
-  const json j = {
-      {"format", "evgrid-truth"},
-      {"schema_version", kDatasetSchemaVersion},
-      {"rig", detail::to_json(t.rig)},
-      {"imperfections", cams},
-      {"calibration_residual_px", t.calibration_residual_px},
-      {"pose_noise",
-       {{"jitter_m", t.pose_noise.jitter_m},
-        {"jitter_rad", t.pose_noise.jitter_rad},
-        {"drift_m_per_stop", t.pose_noise.drift_m_per_stop},
-        {"drift_rad_per_stop", t.pose_noise.drift_rad_per_stop}}},
-      {"material_names", t.material_names},
-      {"views", views},
-      {"occupancy", t.occupancy},
-      {"albedo", t.albedo}};
+  const json j = {{"format", "evgrid-truth"},
+                  {"schema_version", kDatasetSchemaVersion},
+                  {"rig", detail::to_json(t.rig)},
+                  {"imperfections", cams},
+                  {"calibration_residual_px", t.calibration_residual_px},
+                  {"pose_noise",
+                   {{"jitter_m", t.pose_noise.jitter_m},
+                    {"jitter_rad", t.pose_noise.jitter_rad},
+                    {"drift_m_per_stop", t.pose_noise.drift_m_per_stop},
+                    {"drift_rad_per_stop", t.pose_noise.drift_rad_per_stop}}},
+                  {"material_names", t.material_names},
+                  {"views", views},
+                  {"occupancy", t.occupancy},
+                  {"albedo", t.albedo}};
   save_json(dir + "/truth/truth.json", j);
 }
 

@@ -110,13 +110,16 @@ GridFileInfo read_grid_info(const std::string& path) {
   const Header h = read_header(in, path, kGridMagic);
   GridFileInfo info;
   info.spec = spec_of(h, path);
-  if (h.dtype != 1 && h.dtype != 2) throw IoError(path, "unknown cell type " + std::to_string(h.dtype));
+  if (h.dtype != 1 && h.dtype != 2)
+    throw IoError(path, "unknown cell type " + std::to_string(h.dtype));
   info.dtype = GridDType(h.dtype);
   info.version = h.version;
   return info;
 }
 
-DenseGrid<float> read_grid_f32(const std::string& path) { return read_dense<float>(path, GridDType::kFloat32); }
+DenseGrid<float> read_grid_f32(const std::string& path) {
+  return read_dense<float>(path, GridDType::kFloat32);
+}
 DenseGrid<std::uint8_t> read_grid_u8(const std::string& path) {
   return read_dense<std::uint8_t>(path, GridDType::kUInt8);
 }
@@ -127,7 +130,8 @@ std::string colour_companion_path(const std::string& grid_path) {
 }
 
 void write_colours(const std::string& path, const SparseColours& c) {
-  if (c.rgb.size() != c.cells.size() || (!c.variance.empty() && c.variance.size() != c.cells.size()))
+  if (c.rgb.size() != c.cells.size() ||
+      (!c.variance.empty() && c.variance.size() != c.cells.size()))
     throw ShapeError(path + ": colour arrays of different lengths");
   if (!std::is_sorted(c.cells.begin(), c.cells.end()))
     throw ShapeError(path + ": colour cells must be sorted by index");

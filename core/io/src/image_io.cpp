@@ -40,8 +40,12 @@ void write_any(const std::string& path, const Image<T>& img, OIIO::TypeDesc type
 
 }  // namespace
 
-ImageU8 read_image_u8(const std::string& path) { return read_any<std::uint8_t>(path, OIIO::TypeDesc::UINT8); }
-ImageF read_image_f32(const std::string& path) { return read_any<float>(path, OIIO::TypeDesc::FLOAT); }
+ImageU8 read_image_u8(const std::string& path) {
+  return read_any<std::uint8_t>(path, OIIO::TypeDesc::UINT8);
+}
+ImageF read_image_f32(const std::string& path) {
+  return read_any<float>(path, OIIO::TypeDesc::FLOAT);
+}
 
 void write_png(const std::string& path, const ImageU8& image) {
   // zlib level 6 (the default) made PNG compression the largest cost of a simulation run;

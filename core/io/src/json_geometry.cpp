@@ -16,11 +16,17 @@ T get(const json& j, const char* key, const std::string& file, const std::string
 }
 template double get<double>(const json&, const char*, const std::string&, const std::string&);
 template int get<int>(const json&, const char*, const std::string&, const std::string&);
-template std::uint64_t get<std::uint64_t>(const json&, const char*, const std::string&, const std::string&);
-template std::string get<std::string>(const json&, const char*, const std::string&, const std::string&);
-template std::vector<double> get<std::vector<double>>(const json&, const char*, const std::string&, const std::string&);
-template std::vector<int> get<std::vector<int>>(const json&, const char*, const std::string&, const std::string&);
-template std::vector<std::string> get<std::vector<std::string>>(const json&, const char*, const std::string&, const std::string&);
+template std::uint64_t get<std::uint64_t>(const json&, const char*, const std::string&,
+                                          const std::string&);
+template std::string get<std::string>(const json&, const char*, const std::string&,
+                                      const std::string&);
+template std::vector<double> get<std::vector<double>>(const json&, const char*, const std::string&,
+                                                      const std::string&);
+template std::vector<int> get<std::vector<int>>(const json&, const char*, const std::string&,
+                                                const std::string&);
+template std::vector<std::string> get<std::vector<std::string>>(const json&, const char*,
+                                                                const std::string&,
+                                                                const std::string&);
 template json get<json>(const json&, const char*, const std::string&, const std::string&);
 
 namespace {
@@ -34,7 +40,8 @@ Vec3 vec3(const json& j, const char* key, const std::string& file, const std::st
 json to_json(const Pose& T) {
   const Eigen::Quaterniond q(T.linear());
   const Vec3 t = T.translation();
-  return {{"translation", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+  return {{"translation", {t.x(), t.y(), t.z()}},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
 }
 
 Pose pose_from_json(const json& j, const std::string& file, const std::string& key) {
@@ -72,13 +79,15 @@ CameraModel camera_from_json(const json& j, const std::string& file, const std::
 json to_json(const Rig& rig) {
   json cams = json::array();
   for (const auto& c : rig.cameras)
-    cams.push_back({{"name", c.name}, {"model", to_json(c.model)}, {"T_rig_camera", to_json(c.T_rig_camera)}});
+    cams.push_back(
+        {{"name", c.name}, {"model", to_json(c.model)}, {"T_rig_camera", to_json(c.T_rig_camera)}});
   return {{"cameras", cams}};
 }
 
 Rig rig_from_json(const json& j, const std::string& file, const std::string& key) {
   const json cams = get<json>(j, "cameras", file, key);
-  if (!cams.is_array() || cams.empty()) throw InputError(file, 0, key + ".cameras", "needs at least one camera");
+  if (!cams.is_array() || cams.empty())
+    throw InputError(file, 0, key + ".cameras", "needs at least one camera");
   Rig rig;
   for (std::size_t i = 0; i < cams.size(); ++i) {
     const std::string where = key + ".cameras[" + std::to_string(i) + "]";

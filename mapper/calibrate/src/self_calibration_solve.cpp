@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "evg/core/error.hpp"
 #include "evg/calibrate/self_calibration.hpp"
+#include "evg/core/error.hpp"
 
 namespace evg::mapper {
 namespace {

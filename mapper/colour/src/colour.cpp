@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "evg/core/error.hpp"
 #include "colour_detail.hpp"
+#include "evg/core/error.hpp"
 
 namespace evg::mapper {
 namespace {

@@ -3,9 +3,9 @@
 // time. The camera rays are computed once per camera model, not once per image.
 #include <tbb/parallel_for.h>
 
+#include "colour_detail.hpp"
 #include "evg/colour/colour.hpp"
 #include "evg/colour/colour_bricks.hpp"
-#include "colour_detail.hpp"
 
 namespace evg::mapper {
 namespace {

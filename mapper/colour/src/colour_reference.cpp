@@ -1,8 +1,8 @@
 // The reference colour kernel: each sampled pixel's ray walked cell by cell to the first opaque
 // cell. Slow and plain; the tests hold the z-buffer kernel to it.
-#include "evg/core/grid_walk.hpp"
-#include "evg/colour/colour.hpp"
 #include "colour_detail.hpp"
+#include "evg/colour/colour.hpp"
+#include "evg/core/grid_walk.hpp"
 
 namespace evg::mapper {
 

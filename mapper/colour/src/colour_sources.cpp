@@ -5,9 +5,9 @@
 #include <mutex>
 #include <set>
 
+#include "evg/colour/colour.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
-#include "evg/colour/colour.hpp"
 
 namespace evg::mapper {
 namespace {

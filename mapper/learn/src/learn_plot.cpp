@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "evg/learn/learn.hpp"
 #include "evg/core/image.hpp"
+#include "evg/learn/learn.hpp"
 
 namespace evg::mapper {
 namespace {

@@ -189,8 +189,7 @@ ViewRanger stereo_view_ranger(const Rig& rig, const StereoParams& params) {
 
 DenseGrid<float> build_map(const io::Dataset& dataset, const std::vector<std::size_t>& views,
                            const ViewRanger& ranger, const SensorModel& model,
-                           const MapOptions& options,
-                           const ProgressFn& progress, MapStats* stats) {
+                           const MapOptions& options, const ProgressFn& progress, MapStats* stats) {
   dataset.grid.validate();
   model.validate();
   options.validate();

@@ -40,8 +40,9 @@ Pose parse_pose_argument(const std::string& value, const std::string& key) {
   if (value.find(',') != std::string::npos || parse_numbers(value, v)) {
     if (!parse_numbers(value, v) || v.size() != 6)
       throw InputError("", 0, key,
-                       "'" + value + "' is not x,y,z,roll,pitch,yaw (six numbers: m, m, m, deg, "
-                       "deg, deg)");
+                       "'" + value +
+                           "' is not x,y,z,roll,pitch,yaw (six numbers: m, m, m, deg, "
+                           "deg, deg)");
     return make_pose(Vec3(v[0], v[1], v[2]), v[5] * kDeg, v[4] * kDeg, v[3] * kDeg);
   }
   return read_pose_file(value, key);

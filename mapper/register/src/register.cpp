@@ -17,11 +17,11 @@ namespace evg::mapper {
 namespace {
 
 struct Linearization {
-  Mat6 H = Mat6::Zero();  // sum w J^T J
-  Vec6 g = Vec6::Zero();  // sum w J^T r
-  double cost = 0;        // sum rho(r)
-  double weighted_sq = 0; // sum w r^2
-  double probability = 0; // sum P
+  Mat6 H = Mat6::Zero();   // sum w J^T J
+  Vec6 g = Vec6::Zero();   // sum w J^T r
+  double cost = 0;         // sum rho(r)
+  double weighted_sq = 0;  // sum w r^2
+  double probability = 0;  // sum P
 };
 
 double robust_rho(double r, const RegisterParams& p) {
@@ -139,9 +139,7 @@ void analyse(RegisterResult& out, const Linearization& lin, double radius, std::
 }  // namespace
 
 void RegisterParams::validate(const std::string& where) const {
-  auto bad = [&](const char* key, const std::string& why) {
-    throw InputError(where, 0, key, why);
-  };
+  auto bad = [&](const char* key, const std::string& why) { throw InputError(where, 0, key, why); };
   if (samples == 0) bad("samples", "must be positive");
   if (!(occupied_log_odds > empty_log_odds))
     bad("occupied_log_odds", "must be above empty_log_odds");
@@ -160,9 +158,8 @@ const char* direction_name(int k) {
   return names[std::clamp(k, 0, 5)];
 }
 
-RegisterResult register_samples(const RegistrationTarget& target,
-                                const PartialSamples& samples, const Pose& T_init,
-                                const RegisterParams& params) {
+RegisterResult register_samples(const RegistrationTarget& target, const PartialSamples& samples,
+                                const Pose& T_init, const RegisterParams& params) {
   params.validate();
   const std::vector<Vec3>& p_partial = samples.points;
   if (samples.target.size() < std::size_t(std::min(params.levels, target.levels())))
@@ -220,8 +217,9 @@ RegisterResult register_samples(const RegistrationTarget& target,
       const double cost_now = lin.cost + prior_cost(T);
       // Coarse levels only need to bring the pose into the next level's basin.
       const double loose = level > 0 ? 0.05 * target.level(level).spec().cell_size : 0.0;
-      const bool small = d.head<3>().norm() < std::max(params.translation_eps, loose) &&
-                         d.tail<3>().norm() * radius < std::max(params.rotation_eps * radius, loose);
+      const bool small =
+          d.head<3>().norm() < std::max(params.translation_eps, loose) &&
+          d.tail<3>().norm() * radius < std::max(params.rotation_eps * radius, loose);
       if (cost_new < cost_now) {
         T = T_new;
         mu = std::max(mu / 3, 1e-9);

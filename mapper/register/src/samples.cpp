@@ -18,9 +18,9 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64's finaliser: a fixed pseudo-
 }
 
 struct Candidate {
-  std::uint32_t cell;   // linear index
-  std::uint32_t tier;   // 0: a 6-neighbour is empty; 1: other occupied cells
-  std::uint64_t block;  // linear index of its block
+  std::uint32_t cell;      // linear index
+  std::uint32_t tier;      // 0: a 6-neighbour is empty; 1: other occupied cells
+  std::uint64_t block;     // linear index of its block
   std::uint32_t rank = 0;  // place within its block and tier
 };
 
@@ -47,8 +47,8 @@ std::vector<Candidate> candidates(const DenseGrid<float>& g, const RegisterParam
         const CellIndex c(i, j, k);
         if (!(g.at(c) > p.occupied_log_odds)) continue;
         const std::uint64_t block =
-            std::uint64_t(i / b) +
-            std::uint64_t(blocks.x()) * (std::uint64_t(j / b) + std::uint64_t(blocks.y()) * (k / b));
+            std::uint64_t(i / b) + std::uint64_t(blocks.x()) *
+                                       (std::uint64_t(j / b) + std::uint64_t(blocks.y()) * (k / b));
         out.push_back({std::uint32_t(s.linear(c)),
                        has_empty_neighbour(g, c, p.empty_log_odds) ? 0u : 1u, block});
       }
@@ -105,9 +105,8 @@ PartialSamples prepare_samples(const DenseGrid<float>& partial, const RegisterPa
   for (int l = 0; l < params.levels; ++l) {
     std::vector<float>& aim = out.target[std::size_t(l)];
     aim.resize(n);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-      aim[i] = float(own.probability(l, out.points[i]));
-    });
+    tbb::parallel_for(std::size_t(0), n,
+                      [&](std::size_t i) { aim[i] = float(own.probability(l, out.points[i])); });
   }
   return out;
 }

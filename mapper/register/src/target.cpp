@@ -48,8 +48,8 @@ DenseGrid<float> max_pool(const DenseGrid<float>& fine) {
 // 1-2-1 along one axis, the edge cell repeated.
 void blur_axis(DenseGrid<float>& g, int axis) {
   const GridSpec& s = g.spec();
-  const std::size_t stride = axis == 0 ? 1 : (axis == 1 ? std::size_t(s.dims.x())
-                                                        : std::size_t(s.dims.x()) * s.dims.y());
+  const std::size_t stride =
+      axis == 0 ? 1 : (axis == 1 ? std::size_t(s.dims.x()) : std::size_t(s.dims.x()) * s.dims.y());
   const int len = s.dims[axis];
   if (len < 2) return;
   const DenseGrid<float> src = g.clone();

@@ -1,13 +1,14 @@
 // The plain matcher: every window cost from scratch by window_cost(), in double, straight from
 // the definition cost = sum over pixels and channels of (a - b - m_c)^2 / samples, m_c the
 // clipped difference of the channel means. Tests hold the fast matcher to it.
+#include "matcher_reference.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "evg/core/error.hpp"
 #include "evg/stereo/matcher.hpp"
-#include "matcher_reference.hpp"
 #include "matcher_tracks.hpp"
 
 namespace evg::mapper {

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "evg/colour/colour_bricks.hpp"
 #include "evg/core/error.hpp"
 #include "evg/core/grid_walk.hpp"
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/image_io.hpp"
-#include "evg/colour/colour_bricks.hpp"
 #include "panorama_reference.hpp"
 
 namespace evg::mapper {

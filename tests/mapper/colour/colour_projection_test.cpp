@@ -5,11 +5,11 @@
 #include <cmath>
 #include <random>
 
+#include "colour_detail.hpp"
+#include "evg/colour/colour.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
-#include "evg/colour/colour.hpp"
 #include "evg/test/temp_dir.hpp"
-#include "colour_detail.hpp"
 
 namespace evg::mapper {
 namespace {

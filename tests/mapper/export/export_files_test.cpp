@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "evg/core/error.hpp"
-#include "evg/io/image_io.hpp"
 #include "evg/export/export.hpp"
+#include "evg/io/image_io.hpp"
 #include "evg/test/temp_dir.hpp"
 
 namespace evg::mapper {

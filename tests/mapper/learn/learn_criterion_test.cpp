@@ -6,8 +6,8 @@
 
 #include "evg/core/error.hpp"
 #include "evg/learn/learn.hpp"
-#include "evg/views/views.hpp"
 #include "evg/test/temp_dir.hpp"
+#include "evg/views/views.hpp"
 
 namespace evg::mapper {
 namespace {

@@ -59,8 +59,7 @@ TEST(RegisterBadInput, AnEmptyPartialMapIsRefused) {
   a.dims = {16, 16, 8};
   a.cell_size = 0.04;
   const evg::DenseGrid<float> empty(a, -2.0f), full(a, 1.0f);
-  EXPECT_THROW((void)evg::mapper::register_grids(empty, full, Pose::Identity(), {}),
-               InputError);
+  EXPECT_THROW((void)evg::mapper::register_grids(empty, full, Pose::Identity(), {}), InputError);
 }
 
 TEST(PoseArgument, SixNumbersAreMetresAndDegrees) {

@@ -18,7 +18,8 @@ TEST(CorridorWeak, TheAlongAxisTranslationIsReportedWeak) {
   const std::vector<evg::test::Box> corridor = {{{-10, -10, -1}, {20, 20, 0}},
                                                 {{-10, 0.4, 0}, {20, 0.5, 1.1}},
                                                 {{-10, 2.1, 0}, {20, 2.2, 1.1}}};
-  const auto partial = evg::test::evidence_grid(spec, corridor, Pose::Identity(), {2.5, 1.3, 0.5}, 2.0);
+  const auto partial =
+      evg::test::evidence_grid(spec, corridor, Pose::Identity(), {2.5, 1.3, 0.5}, 2.0);
   const auto working = evg::test::evidence_grid(spec, corridor, Pose::Identity());
   const evg::mapper::RegisterResult r = evg::mapper::register_grids(
       partial, working, evg::make_pose(Vec3(0.01, 0.01, 0.0), 0.01), {});

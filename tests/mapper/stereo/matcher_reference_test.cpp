@@ -1,4 +1,6 @@
 // The fast matcher (SIMD windows, cost cache, TBB) against the plain double-precision loops.
+#include "matcher_reference.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,11 +8,10 @@
 #include <vector>
 
 #include "evg/core/error.hpp"
-#include "matcher_kernel.hpp"
-#include "matcher_tracks.hpp"
 #include "evg/stereo/stereo.hpp"
 #include "evg/testing/stereo_synthetic.hpp"
-#include "matcher_reference.hpp"
+#include "matcher_kernel.hpp"
+#include "matcher_tracks.hpp"
 
 namespace evg::mapper {
 namespace {

@@ -8,9 +8,9 @@
 
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
+#include "evg/test/temp_dir.hpp"
 #include "evg/views/panorama.hpp"
 #include "evg/views/plan_view.hpp"
-#include "evg/test/temp_dir.hpp"
 #include "panorama_reference.hpp"
 
 namespace evg::mapper {

@@ -63,8 +63,7 @@ struct RangeVerdict {
 
 /// Scores every view of `ranges` against the truth of `dataset_dir` (reads truth/ and the
 /// reported calibration). Throws evg::InputError for a view id the data set lacks.
-[[nodiscard]] RangeScore score_ranges(const io::RangesFile& ranges,
-                                      const std::string& dataset_dir,
+[[nodiscard]] RangeScore score_ranges(const io::RangesFile& ranges, const std::string& dataset_dir,
                                       const RangeScoreParams& params,
                                       const ProgressFn& progress = {});
 

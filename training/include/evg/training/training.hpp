@@ -23,13 +23,13 @@ namespace evg::mapper {
 /// The right camera sits at +baseline along the rectified x axis of the left one, so a point
 /// at z-depth Z (rectified left frame) has disparity u_left - u_right = f * B / Z.
 struct PairRectification {
-  std::string name;          ///< "cam0_cam1": left camera, then right
-  std::size_t left = 0;      ///< rig camera index of the left camera
+  std::string name;      ///< "cam0_cam1": left camera, then right
+  std::size_t left = 0;  ///< rig camera index of the left camera
   std::size_t right = 1;
-  CameraModel rectified;     ///< ideal pinhole of both rectified images
+  CameraModel rectified;                 ///< ideal pinhole of both rectified images
   Mat3 R_left_rect = Mat3::Identity();   ///< rectified left frame -> raw left optical frame
   Mat3 R_right_rect = Mat3::Identity();  ///< rectified right frame -> raw right optical frame
-  double baseline_m = 0.0;   ///< distance between the camera centres [m]
+  double baseline_m = 0.0;               ///< distance between the camera centres [m]
   Pose T_rig_rect = Pose::Identity();    ///< rectified left camera -> rig body frame
   [[nodiscard]] double focal_px() const { return rectified.fx; }
 };
@@ -43,7 +43,7 @@ struct PairRectification {
 struct RectifiedPair {
   ImageU8 left, right;                    ///< plain (regular light) RGB, bilinear
   ImageU8 left_textured, right_textured;  ///< projector-lit RGB; empty without textured input
-  ImageF disparity;  ///< left image, f * B / Z [px]; +inf where no value
+  ImageF disparity;                       ///< left image, f * B / Z [px]; +inf where no value
   ImageF depth;      ///< left image, z-depth in the rectified left frame [m]; 0 where no value
   ImageU8 material;  ///< left image, material id (nearest raw pixel); 255 where none
 };
@@ -65,8 +65,7 @@ struct RawCameraImages {
 /// `pair.rectified`), has no such gap: when given, disparity and depth come from it at every
 /// pixel with a hit. Throws evg::ShapeError for images of the wrong size.
 [[nodiscard]] RectifiedPair rectify_view(const PairRectification& pair, const Rig& rig,
-                                         const RawCameraImages& left,
-                                         const RawCameraImages& right,
+                                         const RawCameraImages& left, const RawCameraImages& right,
                                          double edge_tolerance_px = 0.02,
                                          const ImageF* rendered_depth = nullptr);
 
@@ -76,8 +75,8 @@ struct RawCameraImages {
 using DepthRenderFn = std::function<ImageF(const CameraModel& model, const Pose& T_world_camera)>;
 
 struct TrainingExportOptions {
-  bool middlebury = true;   ///< disp0.pfm + calib.txt per pair and view (always written)
-  bool kitti = false;       ///< disp0_kitti.png as well (16-bit, disparity * 256, 0 = none)
+  bool middlebury = true;          ///< disp0.pfm + calib.txt per pair and view (always written)
+  bool kitti = false;              ///< disp0_kitti.png as well (16-bit, disparity * 256, 0 = none)
   std::vector<std::size_t> views;  ///< data set view indices; empty: every ground view
   double edge_tolerance_px = 0.02;
   /// When set, each pair's disparity is rendered for its rectified left camera (exact
@@ -85,7 +84,7 @@ struct TrainingExportOptions {
   /// against the data set: it must reproduce the truth depth of the first view's cameras.
   DepthRenderFn render_depth;
   std::string render_source;  ///< what render_depth renders (a scene file), for the README
-  void validate() const;    ///< throws evg::InputError
+  void validate() const;      ///< throws evg::InputError
 };
 
 struct TrainingExportResult {

@@ -9,14 +9,14 @@
 namespace evg {
 
 struct CameraModel {
-  int width = 640;        ///< [px]
-  int height = 480;       ///< [px]
-  double fx = 554.256;    ///< focal length [px] (60 degrees horizontal field at 640 px)
-  double fy = 554.256;    ///< [px]
-  double cx = 319.5;      ///< principal point [px]
-  double cy = 239.5;      ///< [px]
-  double k1 = 0.0;        ///< radial distortion, r^2 term (normalised coordinates)
-  double k2 = 0.0;        ///< radial distortion, r^4 term
+  int width = 640;      ///< [px]
+  int height = 480;     ///< [px]
+  double fx = 554.256;  ///< focal length [px] (60 degrees horizontal field at 640 px)
+  double fy = 554.256;  ///< [px]
+  double cx = 319.5;    ///< principal point [px]
+  double cy = 239.5;    ///< [px]
+  double k1 = 0.0;      ///< radial distortion, r^2 term (normalised coordinates)
+  double k2 = 0.0;      ///< radial distortion, r^4 term
 
   /// Throws evg::InputError naming the bad field.
   void validate(const std::string& where = "camera") const;

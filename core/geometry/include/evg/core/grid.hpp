@@ -24,7 +24,8 @@ struct GridSpec {
            c.z() < dims.z();
   }
   std::size_t linear(const CellIndex& c) const {
-    return std::size_t(c.x()) + std::size_t(dims.x()) * (std::size_t(c.y()) + std::size_t(dims.y()) * c.z());
+    return std::size_t(c.x()) +
+           std::size_t(dims.x()) * (std::size_t(c.y()) + std::size_t(dims.y()) * c.z());
   }
   CellIndex cell_of_linear(std::size_t n) const;
   /// Cell holding a world point (may be outside the grid: check contains()).

@@ -85,7 +85,8 @@ int walk_segment(const GridSpec& spec, const Vec3& from, const Vec3& to, Visit&&
   int visited = 0;
   double t = w.t0;
   while (t < t1) {
-    const int a = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    const int a =
+        (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     const double t_exit = std::min(t_max[a], t1);
     ++visited;
     if (!visit(static_cast<const CellIndex&>(c), t, t_exit)) break;

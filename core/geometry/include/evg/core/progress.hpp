@@ -7,6 +7,7 @@
 namespace evg {
 
 /// done out of total units of `stage`. May be called from worker threads, never concurrently.
-using ProgressFn = std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
+using ProgressFn =
+    std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
 
 }  // namespace evg

@@ -8,9 +8,9 @@
 namespace evg {
 
 struct RigCamera {
-  std::string name;                          ///< e.g. "cam0"
+  std::string name;  ///< e.g. "cam0"
   CameraModel model;
-  Pose T_rig_camera = Pose::Identity();      ///< optical frame -> rig body frame
+  Pose T_rig_camera = Pose::Identity();  ///< optical frame -> rig body frame
 };
 
 struct Rig {

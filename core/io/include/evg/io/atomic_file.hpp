@@ -10,7 +10,8 @@ namespace evg::io {
 std::string temp_path_for(const std::string& path);
 
 /// Runs write(tmp) and renames tmp onto path; removes tmp if write throws.
-void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write);
+void write_atomically(const std::string& path,
+                      const std::function<void(const std::string&)>& write);
 
 /// Builds `final_dir` under `final_dir + ".partial"`; commit() swaps it into place (replacing
 /// an older `final_dir`). Without commit() the staging directory is removed.

@@ -13,8 +13,8 @@ namespace evg::io {
 inline constexpr int kCalibrationSchemaVersion = 1;
 
 struct CalibrationFile {
-  std::string dataset;                   ///< name of the data set it was made from
-  std::string method;                    ///< e.g. "self-calibration"
+  std::string dataset;  ///< name of the data set it was made from
+  std::string method;   ///< e.g. "self-calibration"
   Rig rig;
   std::vector<double> rms_per_round_px;  ///< robust reprojection RMS per round [px]
   int views = 0;                         ///< views it was estimated from

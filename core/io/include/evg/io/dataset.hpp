@@ -17,10 +17,10 @@ enum class ViewKind { kGround, kOverhead };
 const char* to_string(ViewKind k);
 
 struct ViewRecord {
-  std::string id;                  ///< "v000", unique
+  std::string id;  ///< "v000", unique
   ViewKind kind = ViewKind::kGround;
-  int stop = -1;                   ///< traverse stop, -1 for overhead views
-  double heading_rad = 0.0;        ///< nominal compass heading (yaw) [rad]
+  int stop = -1;                        ///< traverse stop, -1 for overhead views
+  double heading_rad = 0.0;             ///< nominal compass heading (yaw) [rad]
   Pose T_world_rig = Pose::Identity();  ///< reported pose (with pose noise, if any)
   std::vector<std::string> textured;    ///< per camera, relative path; empty if not rendered
   std::vector<std::string> plain;       ///< per camera, relative path
@@ -31,9 +31,9 @@ struct Dataset {
   int schema_version = kDatasetSchemaVersion;
   std::string name;
   std::uint64_t seed = 0;
-  GridSpec grid;          ///< the map volume the data set was made for
-  double floor_z = 0.0;   ///< floor height in the world [m] (height bands start here)
-  Rig rig;                ///< calibration as reported (with residual error)
+  GridSpec grid;         ///< the map volume the data set was made for
+  double floor_z = 0.0;  ///< floor height in the world [m] (height bands start here)
+  Rig rig;               ///< calibration as reported (with residual error)
   std::vector<ViewRecord> views;
 
   std::string path(const std::string& relative) const { return root + "/" + relative; }
@@ -41,17 +41,17 @@ struct Dataset {
 
 /// Per-camera imperfections the simulator applied (truth only).
 struct CameraImperfections {
-  Vec3 gamma{1, 1, 1};           ///< colour response c' = 1 - (1 - c)^gamma, per channel
-  double noise_sigma = 0.0;      ///< sensor noise [grey levels of 255]
-  double blur_x_px = 0.0;        ///< Gaussian blur sigma, horizontal [px]
-  double blur_y_px = 0.0;        ///< vertical [px]
+  Vec3 gamma{1, 1, 1};       ///< colour response c' = 1 - (1 - c)^gamma, per channel
+  double noise_sigma = 0.0;  ///< sensor noise [grey levels of 255]
+  double blur_x_px = 0.0;    ///< Gaussian blur sigma, horizontal [px]
+  double blur_y_px = 0.0;    ///< vertical [px]
 };
 
 struct PoseNoise {
-  double jitter_m = 0.0;           ///< per-view translation noise, sigma [m]
-  double jitter_rad = 0.0;         ///< per-view rotation noise, sigma [rad]
-  double drift_m_per_stop = 0.0;   ///< random-walk translation step, sigma [m]
-  double drift_rad_per_stop = 0.0; ///< random-walk heading step, sigma [rad]
+  double jitter_m = 0.0;            ///< per-view translation noise, sigma [m]
+  double jitter_rad = 0.0;          ///< per-view rotation noise, sigma [rad]
+  double drift_m_per_stop = 0.0;    ///< random-walk translation step, sigma [m]
+  double drift_rad_per_stop = 0.0;  ///< random-walk heading step, sigma [rad]
   bool any() const {
     return jitter_m > 0 || jitter_rad > 0 || drift_m_per_stop > 0 || drift_rad_per_stop > 0;
   }
@@ -65,14 +65,14 @@ struct TruthView {
 };
 
 struct DatasetTruth {
-  Rig rig;                                    ///< the true calibration
-  std::vector<CameraImperfections> cameras;   ///< per rig camera
-  double calibration_residual_px = 0.0;       ///< stated max residual of the reported calibration
+  Rig rig;                                   ///< the true calibration
+  std::vector<CameraImperfections> cameras;  ///< per rig camera
+  double calibration_residual_px = 0.0;      ///< stated max residual of the reported calibration
   PoseNoise pose_noise;
-  std::vector<std::string> material_names;    ///< id -> name
-  std::vector<TruthView> views;               ///< same order as Dataset::views
-  std::string occupancy;  ///< uint8 grid of TruthFlags (relative path)
-  std::string albedo;     ///< SparseColours of occupied cells (relative path)
+  std::vector<std::string> material_names;  ///< id -> name
+  std::vector<TruthView> views;             ///< same order as Dataset::views
+  std::string occupancy;                    ///< uint8 grid of TruthFlags (relative path)
+  std::string albedo;                       ///< SparseColours of occupied cells (relative path)
 };
 
 /// Reads DIR/dataset.json. Throws evg::IoError / evg::InputError naming the file and key.

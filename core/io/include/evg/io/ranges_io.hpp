@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "evg/core/rig.hpp"
 #include "evg/core/match_curve.hpp"
+#include "evg/core/rig.hpp"
 
 namespace evg::io {
 

@@ -7,10 +7,10 @@
 // truth.
 #include <vector>
 
+#include "evg/core/match_curve.hpp"
 #include "evg/core/progress.hpp"
 #include "evg/core/rig.hpp"
 #include "evg/io/dataset.hpp"
-#include "evg/core/match_curve.hpp"
 #include "evg/stereo/matcher.hpp"
 #include "evg/stereo/stereo_params.hpp"
 

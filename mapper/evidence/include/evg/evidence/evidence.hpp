@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "evg/core/grid.hpp"
-#include "evg/core/rig.hpp"
 #include "evg/core/match_curve.hpp"
+#include "evg/core/rig.hpp"
 #include "evg/evidence/sensor_model.hpp"
 
 namespace evg::mapper {

@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "evg/colour/colour.hpp"
 #include "evg/core/grid.hpp"
+#include "evg/core/match_curve.hpp"
 #include "evg/core/progress.hpp"
 #include "evg/core/rig.hpp"
-#include "evg/colour/colour.hpp"
-#include "evg/map/map_builder.hpp"
-#include "evg/core/match_curve.hpp"
 #include "evg/evidence/sensor_model.hpp"
+#include "evg/map/map_builder.hpp"
 
 namespace evg::mapper {
 

@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "evg/core/grid.hpp"
+#include "evg/core/match_curve.hpp"
 #include "evg/core/progress.hpp"
 #include "evg/core/rig.hpp"
-#include "evg/io/dataset.hpp"
-#include "evg/core/match_curve.hpp"
 #include "evg/evidence/sensor_model.hpp"
+#include "evg/io/dataset.hpp"
 #include "evg/stereo/stereo_params.hpp"
 
 namespace evg::mapper {
@@ -63,8 +63,7 @@ MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const
 [[nodiscard]] DenseGrid<float> build_map(const io::Dataset& dataset,
                                          const std::vector<std::size_t>& views,
                                          const ViewRanger& ranger, const SensorModel& model,
-                                         const MapOptions& options,
-                                         const ProgressFn& progress = {},
+                                         const MapOptions& options, const ProgressFn& progress = {},
                                          MapStats* stats = nullptr);
 
 /// Indices of the data set's ground views, in order.

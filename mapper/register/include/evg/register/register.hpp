@@ -3,11 +3,10 @@
 // grid are scored against a smooth, interpolated occupancy probability of a WORKING grid,
 // coarse to fine over a max-pooled pyramid, by Levenberg-Marquardt over a 6-DoF pose with a
 // robust loss (the residual of Cartographer's Ceres scan matcher: 1 - P_working(T p)).
+#include <Eigen/Core>
 #include <cstddef>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "evg/core/grid.hpp"
 #include "evg/core/pose.hpp"
@@ -39,20 +38,20 @@ enum class Interpolation {
 
 struct RegisterParams {
   // Which cells of the partial map are scored.
-  std::size_t samples = 30000;    ///< cells of the partial map scored (the report's 30,000) [1]
-  float occupied_log_odds = 0.5f; ///< a partial cell above this is a candidate [log-odds]
-  float empty_log_odds = -0.5f;   ///< a 6-neighbour below this makes it a boundary cell [log-odds]
-  int spread_cells = 4;           ///< samples are dealt round-robin over blocks of this edge [cells]
+  std::size_t samples = 30000;     ///< cells of the partial map scored (the report's 30,000) [1]
+  float occupied_log_odds = 0.5f;  ///< a partial cell above this is a candidate [log-odds]
+  float empty_log_odds = -0.5f;    ///< a 6-neighbour below this makes it a boundary cell [log-odds]
+  int spread_cells = 4;  ///< samples are dealt round-robin over blocks of this edge [cells]
 
   // The working map's pyramid and the solver.
-  int levels = 3;                 ///< pyramid levels; level l has cells 2^l times the grid's [1]
-  bool blur_coarse = true;        ///< smooth the coarse levels (1-2-1 per axis) after pooling
+  int levels = 3;           ///< pyramid levels; level l has cells 2^l times the grid's [1]
+  bool blur_coarse = true;  ///< smooth the coarse levels (1-2-1 per axis) after pooling
   Interpolation interpolation = Interpolation::kCubicBSpline;
   Residual residual = Residual::kMatchPartial;
-  int max_iterations = 25;        ///< Levenberg-Marquardt iterations per level [1]
+  int max_iterations = 25;  ///< Levenberg-Marquardt iterations per level [1]
   RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 0.3;        ///< residual where the robust loss turns [probability]
-  double prior_weight = 0.01;       ///< pull toward the first guess, per sample: translation
+  double prior_weight = 0.01;     ///< pull toward the first guess, per sample: translation
                                   ///< [1/m^2], rotation [1/(m^2)] at the samples' RMS radius
   double translation_eps = 1e-5;  ///< converged when a step moves less than this [m] ...
   double rotation_eps = 1e-5;     ///< ... and turns less than this [rad]
@@ -68,9 +67,9 @@ struct RegisterParams {
 
 /// A direction the partial map does not fix.
 struct WeakDirection {
-  Vec6 axis;           ///< unit eigenvector over (x, y, z, roll, pitch, yaw), rotations scaled
-  double ratio = 0;    ///< its eigenvalue / the largest eigenvalue [1]
-  std::string name;    ///< "x", "yaw", ... when one component holds >= 80% of it, else a mix
+  Vec6 axis;         ///< unit eigenvector over (x, y, z, roll, pitch, yaw), rotations scaled
+  double ratio = 0;  ///< its eigenvalue / the largest eigenvalue [1]
+  std::string name;  ///< "x", "yaw", ... when one component holds >= 80% of it, else a mix
 };
 
 struct RegisterResult {
@@ -85,8 +84,8 @@ struct RegisterResult {
   Vec3 rotation_centre = Vec3::Zero();  ///< centroid of the samples, working frame [m]
   Vec6 eigenvalues = Vec6::Zero();      ///< of the scaled information, ascending [1/m^2]
   std::vector<WeakDirection> weak;      ///< empty when every direction is fixed
-  bool converged = false;   ///< the finest level's last step was below the eps
-  int iterations = 0;       ///< Levenberg-Marquardt iterations, all levels [1]
+  bool converged = false;               ///< the finest level's last step was below the eps
+  int iterations = 0;                   ///< Levenberg-Marquardt iterations, all levels [1]
   double seconds = 0;       ///< wall time of the optimisation (and sample selection, if done) [s]
   std::size_t samples = 0;  ///< cells scored
   double cost = 0;          ///< robust cost at the solution, finest level, per sample [1]
@@ -127,8 +126,8 @@ class RegistrationTarget {
 
 /// The partial map's samples and what each residual aims at.
 struct PartialSamples {
-  std::vector<Vec3> points;               ///< cell centres, partial frame [m]
-  std::vector<std::vector<float>> target; ///< per pyramid level, per point: P the residual aims at
+  std::vector<Vec3> points;                ///< cell centres, partial frame [m]
+  std::vector<std::vector<float>> target;  ///< per pyramid level, per point: P the residual aims at
 };
 
 /// select_samples(), then the targets: the partial's own pyramid read at each point

@@ -5,9 +5,9 @@
 // matcher_reference.hpp).
 #include <vector>
 
+#include "evg/core/match_curve.hpp"
 #include "evg/core/rig.hpp"
 #include "evg/stereo/interest.hpp"
-#include "evg/core/match_curve.hpp"
 #include "evg/stereo/rectify.hpp"
 #include "evg/stereo/stereo_params.hpp"
 

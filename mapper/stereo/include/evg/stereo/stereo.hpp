@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "evg/core/match_curve.hpp"
 #include "evg/core/progress.hpp"
 #include "evg/io/dataset.hpp"
 #include "evg/stereo/interest.hpp"
-#include "evg/core/match_curve.hpp"
 #include "evg/stereo/matcher.hpp"
 #include "evg/stereo/rectify.hpp"
 #include "evg/stereo/stereo_params.hpp"
