@@ -57,6 +57,7 @@ const RegisterCommand kSimulate{Command{
       sub.add_option("--out", a->out_dir, "Output data set directory (replaced on success)")
           ->required();
       sub.add_option("--seed", a->seed, "Seed of every random draw of the run")
+          ->check(CLI::NonNegativeNumber)  // "-5" would wrap to 2^64 - 5
           ->capture_default_str();
       sub.add_flag("--quick", a->quick,
                    "Small configuration: few views, small images, coarse grid");

@@ -7,7 +7,8 @@
 #include "terminal.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"evgrid: 3D occupancy-evidence grids from trinocular stereo, with a synthetic truth"};
+  CLI::App app{
+      "evgrid: 3D occupancy-evidence grids from trinocular stereo, with a synthetic truth"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "evgrid 0.1.0");
   for (auto& c : evg::app::commands()) c.setup(*app.add_subcommand(c.name, c.help));
@@ -15,7 +16,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // Every user error exits 2 (docs/architecture.md), command-line mistakes too.
+    std::fprintf(stderr, "evgrid: error: %s\nRun with --help for more information.\n", e.what());
+    return 2;
   } catch (const evg::app::ExitStatus& s) {
     return s.code;
   } catch (const evg::Error& e) {
@@ -26,7 +30,7 @@ int main(int argc, char** argv) {
     return 70;
   }
   std::fprintf(stderr, "evgrid %s: %.2f s, peak memory %.0f MiB\n",
-               app.get_subcommands().front()->get_name().c_str(),
-               evg::app::seconds_since(start), evg::app::peak_memory_mib());
+               app.get_subcommands().front()->get_name().c_str(), evg::app::seconds_since(start),
+               evg::app::peak_memory_mib());
   return 0;
 }

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
@@ -73,7 +74,8 @@ TEST(DatasetIo, TruthRoundTrips) {
 
 TEST(DatasetIo, MissingKeyIsNamed) {
   test::TempDir tmp;
-  std::ofstream(tmp.file("dataset.json")) << R"({"format":"evgrid-dataset","schema_version":1,"name":"x"})";
+  std::ofstream(tmp.file("dataset.json"))
+      << R"({"format":"evgrid-dataset","schema_version":1,"name":"x"})";
   try {
     read_dataset(tmp.path());
     FAIL();
@@ -99,6 +101,52 @@ TEST(DatasetIo, ImageCountMustMatchCameras) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.key(), "views[0].plain");
+  }
+}
+
+/// Writes sample() with one top-level key replaced by `value` (issue 16: a mistyped
+/// dataset.json was exit 70 with the JSON library's text).
+std::string dataset_with(const test::TempDir& tmp, const std::string& key,
+                         const std::string& value) {
+  write_dataset(tmp.path(), sample());
+  std::ifstream in(tmp.file("dataset.json"));
+  nlohmann::json j = nlohmann::json::parse(in);
+  j[key] = nlohmann::json::parse(value);
+  std::ofstream(tmp.file("dataset.json")) << j.dump();
+  return tmp.file("dataset.json");
+}
+
+TEST(DatasetIo, ViewsThatAreNoArrayAreAnInputErrorNamingViews) {
+  test::TempDir tmp;
+  const std::string file = dataset_with(tmp, "views", "5");
+  try {
+    read_dataset(tmp.path());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "views");
+    EXPECT_EQ(e.file(), file);
+  }
+}
+
+TEST(DatasetIo, AViewThatIsNoObjectIsAnInputErrorNamingIt) {
+  test::TempDir tmp;
+  dataset_with(tmp, "views", "[7]");
+  try {
+    read_dataset(tmp.path());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "views[0]");
+  }
+}
+
+TEST(DatasetIo, AMistypedRigIsAnInputErrorNamingTheFile) {
+  test::TempDir tmp;
+  const std::string file = dataset_with(tmp, "rig", "[1, 2]");
+  try {
+    read_dataset(tmp.path());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), file);
   }
 }
 

@@ -56,10 +56,8 @@ void check_per_camera(const std::vector<std::string>& v, std::size_t n, const st
         "lists " + std::to_string(v.size()) + " images for " + std::to_string(n) + " cameras");
 }
 
-}  // namespace
-
-Dataset read_dataset(const std::string& dir) {
-  const std::string file = dir + "/dataset.json";
+/// The data set's JSON read field by field; each check names the key it refuses.
+Dataset read_dataset_json(const std::string& dir, const std::string& file) {
   const json j = load_json(file);
   check_schema(j, file, "evgrid-dataset");
   Dataset d;
@@ -70,9 +68,11 @@ Dataset read_dataset(const std::string& dir) {
   d.floor_z = get<double>(j, "floor_z", file, "");
   d.rig = detail::rig_from_json(get<json>(j, "rig", file, ""), file, "rig");
   const json views = get<json>(j, "views", file, "");
+  if (!views.is_array()) throw InputError(file, 0, "views", "must be an array of views");
   for (std::size_t i = 0; i < views.size(); ++i) {
     const std::string where = "views[" + std::to_string(i) + "]";
     const json& v = views[i];
+    if (!v.is_object()) throw InputError(file, 0, where, "must be an object");
     ViewRecord r;
     r.id = get<std::string>(v, "id", file, where);
     r.kind = kind_from(get<std::string>(v, "kind", file, where), file, where);
@@ -87,6 +87,17 @@ Dataset read_dataset(const std::string& dir) {
     d.views.push_back(std::move(r));
   }
   return d;
+}
+
+}  // namespace
+
+Dataset read_dataset(const std::string& dir) {
+  const std::string file = dir + "/dataset.json";
+  try {
+    return read_dataset_json(dir, file);
+  } catch (const json::exception& e) {  // a value of the wrong type where no check named it
+    throw InputError(file, 0, "", std::string("malformed: ") + e.what());
+  }
 }
 
 void write_dataset(const std::string& dir, const Dataset& d) {
