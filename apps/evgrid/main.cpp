@@ -1,4 +1,5 @@
 // evgrid: one command line over the evgrid libraries. Only this layer prints.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -12,12 +13,21 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "evgrid 0.1.0");
   for (auto& c : evg::app::commands()) c.setup(*app.add_subcommand(c.name, c.help));
+  // CLI11 would only say "a subcommand is required": name the word that is none.
+  const auto& known = evg::app::commands();
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::none_of(known.begin(), known.end(),
+                   [&](const evg::app::Command& c) { return c.name == argv[1]; })) {
+    std::fprintf(stderr, "evgrid: error: '%s' is no subcommand (evgrid --help lists them)\n",
+                 argv[1]);
+    return 2;
+  }
   const auto start = std::chrono::steady_clock::now();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    // Every user error exits 2 (docs/architecture.md), command-line mistakes too.
+    // Every user error exits 2 (README), command-line mistakes too.
     std::fprintf(stderr, "evgrid: error: %s\nRun with --help for more information.\n", e.what());
     return 2;
   } catch (const evg::app::ExitStatus& s) {
