@@ -106,16 +106,23 @@ void print_evaluation(const mapper::LearnEvaluation& e, std::size_t i, bool resu
                c.colour_seconds, resumed ? "  [resumed]" : "");
 }
 
+/// An option's path, or its default beside OUT.
+std::string or_beside(const std::string& path, const std::string& out, const char* suffix) {
+  return path.empty() ? beside(out, suffix) : path;
+}
+
 void run_learn(const LearnArgs& a) {
-  refuse_outputs_over_inputs(
-      {{"--out", a.out},
-       {"--checkpoint", a.checkpoint.empty() ? beside(a.out, ".checkpoint.json") : a.checkpoint},
-       {"--ranges", a.ranges.empty() ? beside(a.out, ".ranges") : a.ranges},
-       {"--curve", a.curve.empty() ? beside(a.out, ".curve.png") : a.curve}},
-      {{"dataset", a.dataset_dir},
-       {"--calibration", a.calibration},
-       {"--start", a.start_model},
-       {"--stereo-ranges", a.stereo_ranges}});
+  const std::string checkpoint = or_beside(a.checkpoint, a.out, ".checkpoint.json");
+  const std::string ranges_cache = or_beside(a.ranges, a.out, ".ranges");
+  const std::string curve = or_beside(a.curve, a.out, ".curve.png");
+  refuse_outputs_over_inputs({{"--out", a.out},
+                              {"--checkpoint", checkpoint},
+                              {"--ranges", ranges_cache},
+                              {"--curve", curve}},
+                             {{"dataset", a.dataset_dir},
+                              {"--calibration", a.calibration},
+                              {"--start", a.start_model},
+                              {"--stereo-ranges", a.stereo_ranges}});
   const mapper::LearnOptions options = learn_options(a);
   const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration);
   const std::vector<std::size_t> views =
@@ -125,11 +132,8 @@ void run_learn(const LearnArgs& a) {
   mapper::LearnData data;
   data.spec = ds.grid;
   data.rig = ds.rig;
-  data.ranges =
-      !a.stereo_ranges.empty()
-          ? ranges_from_stereo_file(ds, views, a.stereo_ranges)
-          : learning_ranges(ds, views, a.ranges.empty() ? beside(a.out, ".ranges") : a.ranges,
-                            a.resume);
+  data.ranges = !a.stereo_ranges.empty() ? ranges_from_stereo_file(ds, views, a.stereo_ranges)
+                                         : learning_ranges(ds, views, ranges_cache, a.resume);
   mapper::ColourSourceSelection sel;
   sel.include_overhead = !a.no_overhead;
   for (std::size_t v : views) sel.view_ids.push_back(ds.views[v].id);
@@ -141,12 +145,9 @@ void run_learn(const LearnArgs& a) {
     best = i == 0 ? e.criterion.score : std::min(best, e.criterion.score);
     print_evaluation(e, i, resumed, options.max_evals, best);
   };
-  const std::string checkpoint =
-      a.checkpoint.empty() ? beside(a.out, ".checkpoint.json") : a.checkpoint;
   const mapper::LearnResult r =
       mapper::learn_sensor_model(data, start, options, checkpoint, a.resume, observer);
   mapper::save_sensor_model(a.out, r.best);
-  const std::string curve = a.curve.empty() ? beside(a.out, ".curve.png") : a.curve;
   io::write_png(curve, mapper::plot_learning_curve(r.history));
   const mapper::Criterion& first = r.history.front().criterion;
   std::printf("%s after %zu evaluations (%zu resumed)\n", r.stop_reason.c_str(), r.history.size(),

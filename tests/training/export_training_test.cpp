@@ -57,6 +57,18 @@ Calib read_calib(const std::string& path) {
   return c;
 }
 
+/// The ideal pinhole of a rectified image, from its calib.txt.
+evg::CameraModel rectified_camera(const Calib& c) {
+  evg::CameraModel m;
+  m.width = c.width;
+  m.height = c.height;
+  m.fx = m.fy = c.f;
+  m.cx = c.cx;
+  m.cy = c.cy;
+  m.k1 = m.k2 = 0;
+  return m;
+}
+
 /// timestamp -> pose from a TUM file.
 std::map<long, evg::Pose> read_tum(const std::string& path) {
   std::ifstream f(path);
@@ -203,13 +215,7 @@ DisparityCheck check_disparity(const std::string& out_dir, const std::vector<std
       const std::string dir = out_dir + "/stereo/" + p + "/" + id + "/";
       const Calib c = read_calib(dir + "calib.txt");
       EXPECT_EQ(c.doffs, 0.0);
-      evg::CameraModel m;
-      m.width = c.width;
-      m.height = c.height;
-      m.fx = m.fy = c.f;
-      m.cx = c.cx;
-      m.cy = c.cy;
-      m.k1 = m.k2 = 0;
+      const evg::CameraModel m = rectified_camera(c);
       const auto lin = renderer.render_linear(m, poses.at(view_index(id)), std::nullopt, projector);
       const cv::Mat d = cv::imread(dir + "disp0.pfm", cv::IMREAD_UNCHANGED);
       EXPECT_EQ(d.type(), CV_32FC1) << dir;
@@ -330,13 +336,7 @@ TEST_F(ExportTraining, RowsAlignInTheRectifiedRightImageByOpenCV) {
         const std::string dir = export_dir + "/stereo/" + p + "/" + id + "/";
         const Calib c = read_calib(dir + "calib.txt");
         const cv::Mat d = cv::imread(dir + "disp0.pfm", cv::IMREAD_UNCHANGED);
-        evg::CameraModel m;
-        m.width = c.width;
-        m.height = c.height;
-        m.fx = m.fy = c.f;
-        m.cx = c.cx;
-        m.cy = c.cy;
-        m.k1 = m.k2 = 0;
+        const evg::CameraModel m = rectified_camera(c);
         const evg::Pose T_world_rect = rect_poses.at(view_index(id));
         const evg::ImageF Z =
             renderer_->render_linear(m, T_world_rect, std::nullopt, scene_->projector).depth;
