@@ -4,12 +4,15 @@ add_executable(evgrid
   evgrid/cmd_simulate.cpp evgrid/cmd_calibrate.cpp evgrid/cmd_stereo.cpp evgrid/cmd_map.cpp
   evgrid/cmd_score.cpp evgrid/cmd_render.cpp evgrid/cmd_learn.cpp evgrid/cmd_export.cpp
   evgrid/cmd_export_training.cpp evgrid/cmd_batch.cpp evgrid/cmd_register.cpp
-  evgrid/cmd_stress_registration.cpp)
+  evgrid/cmd_stress_registration.cpp evgrid/cmd_generate.cpp)
 target_link_libraries(evgrid PRIVATE evg::warnings evg::core evg::io evg::sim evg::stereo
                       evg::calibrate evg::evidence evg::map evg::colour evg::views evg::export
-                      evg::learn evg::register evg::training evg::metrics CLI11::CLI11
+                      evg::learn evg::register evg::training evg::metrics evg::worldgen CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 set_target_properties(evgrid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # stress-registration draws its plot with this script (python3 and matplotlib).
 set_source_files_properties(evgrid/cmd_stress_registration.cpp PROPERTIES COMPILE_DEFINITIONS
   EVG_PLOT_REGISTRATION="${PROJECT_SOURCE_DIR}/scripts/plot-registration")
+# generate copies the clutter models from the repository's scene assets by default.
+set_source_files_properties(evgrid/cmd_generate.cpp PROPERTIES COMPILE_DEFINITIONS
+  EVG_SCENE_ASSETS="${PROJECT_SOURCE_DIR}/scenes/assets")

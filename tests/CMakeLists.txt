@@ -25,7 +25,7 @@ endfunction()
 
 # Analytic scenes and helpers shared by the test suites.
 add_subdirectory(support)
-foreach(dir core sim mapper metrics training apps)
+foreach(dir core sim mapper metrics training worldgen apps)
   add_subdirectory(${dir})
 endforeach()
 
@@ -37,6 +37,15 @@ add_test(NAME Architecture.DependenciesFollowTheTable
                  --deps ${PROJECT_BINARY_DIR}/evg_dependencies.tsv --root ${PROJECT_SOURCE_DIR})
 add_test(NAME Architecture.CheckerFindsPlantedViolations
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-architecture --self-test)
+
+# The world suite's quick configuration of one world: generate, simulate, calibrate, stereo,
+# map, score, and the table (scripts/suite).
+add_test(NAME Suite.QuickConfigurationOfOneWorld
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/suite --quick --only dev01
+                 --out ${PROJECT_BINARY_DIR}/suite-quick)
+set_tests_properties(Suite.QuickConfigurationOfOneWorld PROPERTIES
+                     ENVIRONMENT "EVG_BIN=$<TARGET_FILE:evgrid>" TIMEOUT 900
+                     PASS_REGULAR_EXPRESSION "\\| dev01 \\| corridor 1001 \\|")
 
 # Every figure of the docs has a reproduction (scripts/reproduce); the quick configuration of
 # all of them runs here, so that none rots. It checks that each runs, not what it measures.

@@ -85,13 +85,43 @@ void parse_door(const MapReader& r, Context& c, const std::string& name) {
   add(c, std::move(mesh), name, material_of(r, c.scene.world));
 }
 
-void parse_box(const MapReader& r, Context& c, const std::string& name) {
+/// Where a standing object's frame sits: `position: [x, y]` and `base_m` put its origin
+/// (the centre of its footprint) on the floor or above it; yaw, pitch and roll turn it about
+/// that origin (pitch and roll for clutter that settled tipped over).
+Pose parse_standing_pose(const MapReader& r, const Scene& scene) {
   const Vec2 xy = r.vec2("position");
+  return make_pose(Vec3(xy.x(), xy.y(), scene.floor_z + r.number("base_m", 0.0)),
+                   r.angle_deg("yaw_deg", 0.0), r.angle_deg("pitch_deg", 0.0),
+                   r.angle_deg("roll_deg", 0.0));
+}
+
+void parse_box(const MapReader& r, Context& c, const std::string& name) {
   const Vec3 size = r.vec3("size");
   if (!(size.minCoeff() > 0.0)) r.fail("size", "all edges must be positive");
-  const double z = c.scene.floor_z + r.number("base_m", 0.0) + size.z() / 2;
-  const Pose T = make_pose(Vec3(xy.x(), xy.y(), z), r.angle_deg("yaw_deg", 0.0));
+  const Pose T_world_origin = parse_standing_pose(r, c.scene);
+  Pose T = Pose::Identity();
+  if (T_world_origin.linear()(2, 2) == 1.0) {  // upright: its centre straight above the origin
+    const Vec3 o = T_world_origin.translation();
+    T = make_pose(Vec3(o.x(), o.y(), o.z() + size.z() / 2), r.angle_deg("yaw_deg", 0.0));
+  } else {
+    T = T_world_origin * Eigen::Translation3d(0, 0, size.z() / 2);
+  }
   add(c, make_box(size, T), name, material_of(r, c.scene.world));
+}
+
+void parse_chair(const MapReader& r, Context& c, const std::string& name) {
+  ChairParams p;
+  p.seat_width_m = r.number("seat_width_m", p.seat_width_m);
+  p.seat_depth_m = r.number("seat_depth_m", p.seat_depth_m);
+  p.seat_height_m = r.number("seat_height_m", p.seat_height_m);
+  p.back_height_m = r.number("back_height_m", p.back_height_m);
+  p.board_m = r.number("board_m", p.board_m);
+  const Pose T_world_chair = parse_standing_pose(r, c.scene);
+  const int material = material_of(r, c.scene.world);
+  const std::vector<BoxPart> parts = located(r, [&] { return chair_boxes(p); });
+  Mesh chair;
+  for (const BoxPart& part : parts) append_mesh(chair, make_box(part.size, T_world_chair * part.T_solid_box));
+  add(c, std::move(chair), name, material);
 }
 
 void parse_pillar(const MapReader& r, Context& c, const std::string& name) {
@@ -130,7 +160,8 @@ void parse_plant(const MapReader& r, Context& c, const std::string& name) {
   const int pot = material_of(r, c.scene.world, "pot_material");
   const int leaf = material_of(r, c.scene.world, "leaf_material");
   const int stem = r.has("stem_material") ? material_of(r, c.scene.world, "stem_material") : leaf;
-  PlantMeshes plant = located(r, [&] { return make_plant(p, c.scene.floor_z); });
+  const double z0 = c.scene.floor_z + r.number("base_m", 0.0);
+  PlantMeshes plant = located(r, [&] { return make_plant(p, z0); });
   add(c, std::move(plant.pot), name + "/pot", pot);
   add(c, std::move(plant.stem), name + "/stem", stem);
   add(c, std::move(plant.leaves), name + "/leaves", leaf);
@@ -181,6 +212,7 @@ void parse_object(const MapReader& r, Context& c, std::size_t index) {
       {"wall", parse_wall},
       {"door", parse_door},
       {"box", parse_box},
+      {"chair", parse_chair},
       {"pillar", parse_pillar},
       {"plant", parse_plant},
       {"mesh", parse_model},
@@ -192,7 +224,7 @@ void parse_object(const MapReader& r, Context& c, std::size_t index) {
   const auto it = kTypes.find(type);
   if (it == kTypes.end())
     r.fail("type", "unknown object type '" + type +
-                       "' (floor, ceiling, wall, door, box, pillar, plant or mesh)");
+                       "' (floor, ceiling, wall, door, box, chair, pillar, plant or mesh)");
   const std::string name = r.text("name", type + std::to_string(index));
   if (!c.names.insert(name).second) r.fail("name", "object name '" + name + "' is used twice");
   it->second(r, c, name);

@@ -1,6 +1,7 @@
 // Validation of the run parameters a scene carries, and the quick configuration for tests.
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "evg/core/error.hpp"
 #include "evg/sim/scene.hpp"
@@ -30,6 +31,29 @@ void TraverseParams::validate() const {
   require(headings >= 1 && headings <= 360, "traverse", "headings", "must be in [1, 360]");
   require(rig_height_m > 0.0, "traverse", "rig_height_m", "must be positive");
   require(std::isfinite(direction_rad), "traverse", "direction", "must be finite");
+  if (kind == Kind::kWaypoints) {
+    require(waypoints.size() >= 2, "traverse", "waypoints", "needs at least two points");
+    for (std::size_t i = 0; i < waypoints.size(); ++i) {
+      require(waypoints[i].allFinite(), "traverse", "waypoints", "must be finite");
+      if (i > 0 && (waypoints[i] - waypoints[i - 1]).norm() < 1e-6)
+        throw InputError("traverse", 0, "waypoints",
+                         "points " + std::to_string(i - 1) + " and " + std::to_string(i) +
+                             " coincide");
+    }
+    require(spacing_m > 0.0, "traverse", "spacing_m", "must be positive along waypoints");
+    const std::size_t fit = stops_along(waypoints, spacing_m).size();
+    if (std::size_t(stops) > fit)
+      throw InputError("traverse", 0, "stops",
+                       "the waypoints hold only " + std::to_string(fit) + " stops " +
+                           std::to_string(spacing_m) + " m apart, not " + std::to_string(stops));
+  }
+  if (kind == Kind::kPoses) {
+    if (poses.size() < std::size_t(stops))
+      throw InputError("traverse", 0, "stops",
+                       "the poses file holds only " + std::to_string(poses.size()) + " poses");
+    for (const Pose& T : poses)
+      require(T.matrix().allFinite(), "traverse", "poses_file", "poses must be finite");
+  }
 }
 
 void ImperfectionParams::disable_all() {

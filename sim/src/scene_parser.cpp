@@ -3,8 +3,10 @@
 // scene_objects.cpp.
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 
 #include "evg/core/error.hpp"
+#include "evg/io/trajectory_io.hpp"
 #include "evg/sim/scene.hpp"
 #include "scene_parse.hpp"
 
@@ -79,13 +81,50 @@ ProjectorParams parse_projector(const MapReader& r, ProjectorParams p) {
   return p;
 }
 
+/// Refuses each of `keys` that the section has: they have no meaning for its kind of path.
+void refuse_keys(const MapReader& r, std::initializer_list<const char*> keys, const char* why) {
+  for (const char* key : keys)
+    if (r.has(key)) r.fail(key, why);
+}
+
 TraverseParams parse_traverse(const MapReader& r) {
   TraverseParams t;
-  const Vec2 start = r.has("start") ? r.vec2("start") : Vec2(t.start.x(), t.start.y());
-  t.start = Vec3(start.x(), start.y(), 0.0);
+  if (r.has("waypoints") && r.has("poses_file"))
+    r.fail("poses_file", "give either waypoints or poses_file, not both");
+  if (r.has("poses_file")) {
+    refuse_keys(r, {"start", "direction_deg", "spacing_m", "rig_height_m", "facing"},
+                "has no meaning with poses_file (each line is a whole rig pose)");
+    t.kind = TraverseParams::Kind::kPoses;
+    t.poses_file = r.existing_file("poses_file");
+    t.poses = io::read_trajectory(t.poses_file);
+    t.stops = r.integer("stops", int(std::min<std::size_t>(t.poses.size(), 100000)));
+    t.headings = r.integer("headings", 1);
+    detail::located(r, [&] { t.validate(); });
+    return t;
+  }
+  if (r.has("waypoints")) {
+    refuse_keys(r, {"start"}, "has no meaning with waypoints (the path starts at the first)");
+    t.kind = TraverseParams::Kind::kWaypoints;
+    t.waypoints = r.points("waypoints");
+    t.facing = TraverseParams::Facing::kPath;
+    const std::string facing = r.text("facing", "path");
+    if (facing == "fixed")
+      t.facing = TraverseParams::Facing::kFixed;
+    else if (facing != "path")
+      r.fail("facing", "expected 'path' or 'fixed', got '" + facing + "'");
+  } else {
+    refuse_keys(r, {"facing"}, "needs waypoints (a straight line faces its direction)");
+    const Vec2 start = r.has("start") ? r.vec2("start") : Vec2(t.start.x(), t.start.y());
+    t.start = Vec3(start.x(), start.y(), 0.0);
+  }
   t.direction_rad = r.angle_deg("direction_deg", t.direction_rad);
-  t.stops = r.integer("stops", t.stops);
   t.spacing_m = r.number("spacing_m", t.spacing_m);
+  // Along waypoints, the stops that fit unless the file asks for fewer.
+  const int fit = t.kind == TraverseParams::Kind::kWaypoints
+                      ? int(std::min<std::size_t>(stops_along(t.waypoints, t.spacing_m).size(),
+                                                  100000))
+                      : t.stops;
+  t.stops = r.integer("stops", fit);
   t.headings = r.integer("headings", t.headings);
   t.rig_height_m = r.number("rig_height_m", t.rig_height_m);
   detail::located(r, [&] { t.validate(); });

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 #include <map>
 #include <string>
 
@@ -83,6 +84,26 @@ Mesh make_box(const Vec3& size, const Pose& T_world_box) {
   const double hx = size.x() / 2, hy = size.y() / 2;
   return make_prism({Vec2(-hx, -hy), Vec2(hx, -hy), Vec2(hx, hy), Vec2(-hx, hy)}, -size.z() / 2,
                     size.z() / 2, T_world_box);
+}
+
+std::vector<BoxPart> chair_boxes(const ChairParams& c) {
+  for (const auto& [value, key] :
+       {std::pair{c.seat_width_m, "seat_width_m"}, {c.seat_depth_m, "seat_depth_m"},
+        {c.seat_height_m, "seat_height_m"}, {c.back_height_m, "back_height_m"},
+        {c.board_m, "board_m"}})
+    if (!(value > 0.0)) throw InputError("", 0, key, "must be positive");
+  if (c.board_m * 3 > std::min(c.seat_width_m, c.seat_depth_m) || c.board_m >= c.seat_height_m)
+    throw InputError("", 0, "board_m", "must be under a third of the seat and below its height");
+  const double t = c.board_m, leg = c.seat_height_m - t;
+  const double hx = (c.seat_depth_m - t) / 2, hy = (c.seat_width_m - t) / 2;
+  std::vector<BoxPart> parts;
+  for (const Vec2& corner : {Vec2(hx, hy), Vec2(hx, -hy), Vec2(-hx, -hy), Vec2(-hx, hy)})
+    parts.push_back({Vec3(t, t, leg), make_pose(Vec3(corner.x(), corner.y(), leg / 2), 0.0)});
+  parts.push_back({Vec3(c.seat_depth_m, c.seat_width_m, t),
+                   make_pose(Vec3(0, 0, c.seat_height_m - t / 2), 0.0)});
+  parts.push_back({Vec3(t, c.seat_width_m, c.back_height_m),
+                   make_pose(Vec3(-hx, 0, c.seat_height_m + c.back_height_m / 2), 0.0)});
+  return parts;
 }
 
 Mesh make_ngon_prism(const Vec2& centre, double radius, int sides, double z0, double z1,

@@ -11,6 +11,7 @@
 #include "evg/core/error.hpp"
 #include "evg/io/dataset.hpp"
 #include "evg/io/image_io.hpp"
+#include "evg/io/trajectory_io.hpp"
 #include "evg/training/training.hpp"
 #include "formats.hpp"
 
@@ -250,7 +251,7 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
     const RigCamera& cam = rig.cameras[c];
     detail::write_ros_camera_yaml((root / "calibration" / (cam.name + ".yaml")).string(), cam.name,
                                   cam.model, Mat3::Identity(), projection(cam.model, 0.0));
-    rig_txt += cam.name + " " + detail::tum_line(0, cam.T_rig_camera).substr(9);
+    rig_txt += cam.name + " " + io::tum_line(0, cam.T_rig_camera).substr(9);
     result.files += 1;
   }
   detail::write_text((root / "calibration" / "rig_cameras.txt").string(), rig_txt);
@@ -275,11 +276,11 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
   rig_poses = "# T_world_rig, true\n" + header;
   for (std::size_t v : views) {
     const Pose& T = truth.views[v].T_world_rig;
-    rig_poses += detail::tum_line(double(v), T);
+    rig_poses += io::tum_line(double(v), T);
     for (std::size_t c = 0; c < rig.size(); ++c)
-      cam_poses[c] += detail::tum_line(double(v), rig.T_world_camera(T, c));
+      cam_poses[c] += io::tum_line(double(v), rig.T_world_camera(T, c));
     for (std::size_t p = 0; p < pairs.size(); ++p)
-      pair_poses[p] += detail::tum_line(double(v), T * pairs[p].T_rig_rect);
+      pair_poses[p] += io::tum_line(double(v), T * pairs[p].T_rig_rect);
   }
   detail::write_text((root / "poses" / "rig.txt").string(), rig_poses);
   for (std::size_t c = 0; c < rig.size(); ++c)

@@ -129,17 +129,6 @@ void write_middlebury_calib(const std::string& path, const CameraModel& m, doubl
   write_text(path, buf);
 }
 
-std::string tum_line(double timestamp, const Pose& T) {
-  Eigen::Quaterniond q(T.linear());
-  q.normalize();
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  const Vec3 t = T.translation();
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", timestamp, t.x(),
-                t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
-  return buf;
-}
-
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   if (!f) throw IoError(path, "cannot open for writing");

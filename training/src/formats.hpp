@@ -1,6 +1,6 @@
 #pragma once
 // The file formats of the training export (private): 16-bit PNG, ROS camera YAML, Middlebury
-// calib.txt, TUM trajectory lines.
+// calib.txt (TUM trajectory lines: evg/io/trajectory_io.hpp).
 #include <string>
 
 #include "evg/core/camera.hpp"
@@ -25,9 +25,6 @@ void write_ros_camera_yaml(const std::string& path, const std::string& camera_na
 /// Middlebury calib.txt for a rectified pair sharing `m` (doffs 0).
 void write_middlebury_calib(const std::string& path, const CameraModel& m, double baseline_m,
                             const ImageF& disparity);
-
-/// "timestamp tx ty tz qx qy qz qw" (qw >= 0).
-std::string tum_line(double timestamp, const Pose& T);
 
 /// Writes a whole text file; throws evg::IoError.
 void write_text(const std::string& path, const std::string& text);

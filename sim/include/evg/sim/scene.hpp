@@ -9,16 +9,46 @@
 
 namespace evg::sim {
 
-/// The Moravec report's traverse: stops along a line, several compass headings at each.
+/// The run's path (docs/scenes.md `traverse`): the Moravec report's straight line of stops, a
+/// polyline of waypoints with stops spaced along it, or an explicit list of rig poses.
 struct TraverseParams {
+  enum class Kind {
+    kLine,       ///< `stops` stops `spacing_m` apart from `start` along `direction_rad`
+    kWaypoints,  ///< stops `spacing_m` apart (arc length) along the polyline `waypoints`
+    kPoses,      ///< one stop per pose of `poses` (read from `poses_file`)
+  };
+  /// Where the first compass heading at a stop points.
+  enum class Facing {
+    kFixed,  ///< `direction_rad` at every stop
+    kPath,   ///< along the path: the direction of the segment the stop lies on
+  };
+  Kind kind = Kind::kLine;
   Vec3 start{0.3, 1.0, 0.0};   ///< first stop, world [m] (z ignored: rig height below)
   double direction_rad = 0.0;  ///< direction of travel (yaw) [rad]
-  int stops = 25;
-  double spacing_m = 0.4;     ///< between stops [m]
-  int headings = 4;           ///< compass headings per stop, evenly spaced from direction
-  double rig_height_m = 0.5;  ///< rig centre above the floor (knee height) [m]
-  void validate() const;      ///< throws evg::InputError (file "traverse")
+  int stops = 25;              ///< number of stops (waypoints, poses: counted by the parser)
+  double spacing_m = 0.4;      ///< between stops [m]
+  int headings = 4;            ///< compass headings per stop, evenly spaced from the first
+  double rig_height_m = 0.5;   ///< rig centre above the floor (knee height) [m]
+  Facing facing = Facing::kFixed;
+  std::vector<Vec2> waypoints;  ///< kWaypoints: the polyline in the floor plane, world [m]
+  std::vector<Pose> poses;      ///< kPoses: T_world_rig of each stop's first heading
+  std::string poses_file;       ///< kPoses: the file they came from
+  void validate() const;        ///< throws evg::InputError (file "traverse")
 };
+
+/// T_world_rig of each stop's first heading, in path order (the first `traverse.stops`).
+/// Throws evg::InputError (TraverseParams::validate()) for a traverse that cannot be run.
+[[nodiscard]] std::vector<Pose> traverse_stops(const TraverseParams& traverse, double floor_z);
+
+/// Stops `spacing_m` apart (arc length) along a polyline, the first at its start, as many as
+/// fit; each with the yaw of the segment it lies on [rad] (a stop on a vertex takes the
+/// outgoing segment's).
+struct PathStop {
+  Vec2 position;
+  double yaw_rad = 0.0;
+};
+[[nodiscard]] std::vector<PathStop> stops_along(const std::vector<Vec2>& waypoints,
+                                                double spacing_m);
 
 /// Imperfections of the simulated cameras; each switchable, all drawn from the run's seed.
 struct ImperfectionParams {

@@ -39,6 +39,26 @@ struct DoorParams {
 [[nodiscard]] Mesh make_door(const Vec2& a, const Vec2& b, double wall_thickness,
                              const DoorParams& door, double z0);
 
+/// A chair: four legs, a seat and a back, as separate boxes. Chair frame: origin on the floor
+/// under the seat's centre, x forward (the side one sits down from), z up; the back at -x.
+struct ChairParams {
+  double seat_width_m = 0.44;   ///< along y [m]
+  double seat_depth_m = 0.42;   ///< along x [m]
+  double seat_height_m = 0.45;  ///< top of the seat above the floor [m]
+  double back_height_m = 0.42;  ///< back above the seat [m]
+  double board_m = 0.04;        ///< seat and back thickness, leg width [m]
+};
+
+/// One box of a compound solid: edge lengths and where its centre sits in the solid's frame.
+struct BoxPart {
+  Vec3 size;
+  Pose T_solid_box;
+};
+
+/// The chair's boxes in the chair frame (legs, seat, back); throws evg::InputError for a
+/// non-positive or self-contradicting size (legs wider than the seat).
+[[nodiscard]] std::vector<BoxPart> chair_boxes(const ChairParams& chair);
+
 /// A potted plant: tapered octagonal pot, a stem, and many leaves. Leaves are thin closed
 /// solids (two faces back to back) so that up and down faces have unambiguous normals.
 struct PlantParams {
