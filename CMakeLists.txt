@@ -25,6 +25,7 @@ find_package(OpenImageIO REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(physics)
 add_subdirectory(sim)
 add_subdirectory(mapper)
 add_subdirectory(metrics)

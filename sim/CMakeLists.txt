@@ -11,7 +11,8 @@ evg_module(sim
           src/simulate_plan.cpp src/simulate_views.cpp src/solids.cpp src/solids_plant.cpp
           src/traverse.cpp src/triangle_box.cpp src/truth_observed.cpp src/truth_reference.cpp
           src/truth_voxelize.cpp src/voxel_interior.cpp src/voxel_prepare.cpp src/world.cpp
-  PUBLIC evg::core evg::io
+          src/robot_check.cpp src/scene_parse_robot.cpp
+  PUBLIC evg::core evg::io evg::physics
   PRIVATE embree assimp::assimp yaml-cpp TBB::tbb OpenImageIO::OpenImageIO
           nlohmann_json::nlohmann_json)
 if(EVG_BUILD_BENCHMARKS)

@@ -11,6 +11,8 @@ namespace evg::sim::detail {
 void parse_materials(const YAML::Node& node, const SceneFile& file, World& world);
 void parse_lights(const YAML::Node& node, const SceneFile& file, World& world);
 void parse_objects(const YAML::Node& node, const SceneFile& file, Scene& scene);
+/// The `robot` map (scene_parse_robot.cpp).
+[[nodiscard]] physics::RobotBody parse_robot(const MapReader& r);
 
 /// Re-throws an error from a parameter struct's validate() (or a solid builder) at the
 /// section's key and line in the scene file.

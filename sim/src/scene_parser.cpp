@@ -165,6 +165,7 @@ Scene parse_scene(const std::string& path) {
           [&](const MapReader& r) { return parse_projector(r, scene.projector); });
   section(top, "traverse", scene.traverse, parse_traverse);
   section(top, "imperfections", scene.imperfections, parse_imperfections);
+  section(top, "robot", scene.robot, detail::parse_robot);
   if (top.has("overhead")) scene.overhead = parse_overhead(top.child("overhead"), file);
   if (!top.has("materials")) top.fail("materials", "required key is missing");
   detail::parse_materials(top.child("materials"), file, scene.world);

@@ -3,6 +3,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/sim/pose_noise.hpp"
+#include "evg/sim/robot_check.hpp"
 #include "evg/sim/simulate_random.hpp"
 #include "simulate_internal.hpp"
 
@@ -43,6 +44,7 @@ RunPlan make_plan(const Scene& scene, const SimulateOptions& options) {
   plan.calibration = report_calibration(plan.cameras.rig, imperfections.calibration_residual_px,
                                         derive_seed(options.seed, {kStreamCalibration}));
   plan.views = plan_views(scene.traverse, scene.floor_z, scene.overhead);
+  check_robot_traverse(scene, plan.views);
   const std::vector<Pose> reported =
       reported_poses(plan.views, options.pose_noise, derive_seed(options.seed, {kStreamJitter}));
 

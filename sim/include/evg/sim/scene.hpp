@@ -1,10 +1,12 @@
 #pragma once
 // A scene file (docs/scenes.md) parsed into the world plus everything a run needs.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "evg/core/grid.hpp"
 #include "evg/core/rig.hpp"
+#include "evg/physics/robot_path.hpp"
 #include "evg/sim/world.hpp"
 
 namespace evg::sim {
@@ -50,6 +52,9 @@ struct Scene {
   TraverseParams traverse;
   std::vector<Pose> overhead;  ///< T_world_rig of each overhead (training) triplet
   ImperfectionParams imperfections;
+  /// The robot that carries the rig; when present, simulate refuses a traverse along which
+  /// its body hits the world (evg/sim/robot_check.hpp).
+  std::optional<physics::RobotBody> robot;
 };
 
 /// Parses a scene file (format: docs/scenes.md). Unknown keys, missing files and bad values
