@@ -1,6 +1,7 @@
 // Validation of the run parameters a scene carries, and the quick configuration for tests.
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "evg/core/error.hpp"
@@ -26,11 +27,7 @@ void ProjectorParams::validate() const {
 }
 
 void TraverseParams::validate() const {
-  require(stops >= 1 && stops <= 100000, "traverse", "stops", "must be in [1, 100000]");
-  require(spacing_m >= 0.0, "traverse", "spacing_m", "must be zero or positive");
-  require(headings >= 1 && headings <= 360, "traverse", "headings", "must be in [1, 360]");
-  require(rig_height_m > 0.0, "traverse", "rig_height_m", "must be positive");
-  require(std::isfinite(direction_rad), "traverse", "direction", "must be finite");
+  // The path's own shape first: a bad one is why no stop fits.
   if (kind == Kind::kWaypoints) {
     require(waypoints.size() >= 2, "traverse", "waypoints", "needs at least two points");
     for (std::size_t i = 0; i < waypoints.size(); ++i) {
@@ -41,11 +38,19 @@ void TraverseParams::validate() const {
                              " coincide");
     }
     require(spacing_m > 0.0, "traverse", "spacing_m", "must be positive along waypoints");
+  }
+  require(stops >= 1 && stops <= 100000, "traverse", "stops", "must be in [1, 100000]");
+  require(spacing_m >= 0.0, "traverse", "spacing_m", "must be zero or positive");
+  require(headings >= 1 && headings <= 360, "traverse", "headings", "must be in [1, 360]");
+  require(rig_height_m > 0.0, "traverse", "rig_height_m", "must be positive");
+  require(std::isfinite(direction_rad), "traverse", "direction", "must be finite");
+  if (kind == Kind::kWaypoints) {
     const std::size_t fit = stops_along(waypoints, spacing_m).size();
     if (std::size_t(stops) > fit)
       throw InputError("traverse", 0, "stops",
                        "the waypoints hold only " + std::to_string(fit) + " stops " +
-                           std::to_string(spacing_m) + " m apart, not " + std::to_string(stops));
+                           (std::ostringstream() << spacing_m).str() + " m apart, not " +
+                           std::to_string(stops));
   }
   if (kind == Kind::kPoses) {
     if (poses.size() < std::size_t(stops))

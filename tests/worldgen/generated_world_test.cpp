@@ -7,6 +7,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/physics/robot_path.hpp"
+#include "evg/sim/robot_check.hpp"
 #include "evg/sim/scene.hpp"
 #include "evg/sim/traverse.hpp"
 #include "evg/test/temp_dir.hpp"
@@ -72,13 +73,15 @@ TEST_F(GeneratedWorld_, TheRobotsBodyPassesEveryStopAndSegment) {
   for (const Style style : {Style::kCorridor, Style::kOffice, Style::kLoop}) {
     SCOPED_TRACE(style_name(style));
     const sim::Scene s = load(make(11, style));
-    std::vector<physics::StaticMesh> world;
-    for (const sim::Mesh& m : s.world.meshes) world.push_back({m.name, m.vertices, m.triangles});
+    const std::vector<physics::StaticMesh> world = sim::static_meshes(s.world);
     std::vector<Vec3> stops;
     for (const Pose& T : sim::traverse_stops(s.traverse, s.floor_z))
       stops.emplace_back(T.translation().x(), T.translation().y(), s.floor_z);
     const auto hit = physics::first_path_collision(world, physics::RobotBody{}, stops);
     EXPECT_FALSE(hit) << "stop " << hit->stop << " hits " << hit->object;
+    // And as evgrid simulate checks it, with the scene's own robot key.
+    ASSERT_TRUE(s.robot.has_value());
+    EXPECT_NO_THROW(sim::check_robot_traverse(s, sim::plan_views(s.traverse, s.floor_z, s.overhead)));
   }
 }
 

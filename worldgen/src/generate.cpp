@@ -9,6 +9,7 @@
 #include "evg/core/error.hpp"
 #include "evg/physics/robot_path.hpp"
 #include "evg/physics/settle.hpp"
+#include "evg/sim/robot_check.hpp"
 #include "evg/sim/scene.hpp"
 #include "evg/sim/traverse.hpp"
 #include "scene_writer.hpp"
@@ -22,12 +23,6 @@ constexpr int kMaxAttempts = 40;
 constexpr double kMaxExtent = 14.0;
 constexpr const char* kAssetFiles[] = {"bench.obj", "bench.mtl", "bench.png", "bin.ply",
                                        "poster.obj", "poster.mtl", "poster.png"};  // [m]: keeps the 2 cm grid under ~70 million cells
-
-std::vector<physics::StaticMesh> statics_of(const sim::World& world) {
-  std::vector<physics::StaticMesh> out;
-  for (const sim::Mesh& m : world.meshes) out.push_back({m.name, m.vertices, m.triangles});
-  return out;
-}
 
 double path_length(const std::vector<Vec2>& path) {
   double l = 0.0;
@@ -162,13 +157,13 @@ GeneratedWorld generate_world(const GenerateOptions& options, const std::string&
     const Rng palette = rng.fork(12);
     write_and_load(work_dir, scene_text(head, layout, structure, {}, palette), &scene);
     const std::vector<Vec3> positions = robot_positions(scene, layout.path);
-    if (physics::first_path_collision(statics_of(scene.world), robot, positions)) continue;
+    if (physics::first_path_collision(sim::static_meshes(scene.world), robot, positions)) continue;
 
     std::vector<ClutterItem> clutter;
     if (options.clutter) {
       Rng clutter_rng = rng.fork(13);
       clutter = draw_clutter(layout, raster, structure, clutter_rng, robot.radius_m);
-      const std::vector<physics::StaticMesh> statics = statics_of(scene.world);
+      const std::vector<physics::StaticMesh> statics = sim::static_meshes(scene.world);
       // Settle; a body that comes to rest where the robot drives is taken out, then again.
       for (int round = 0; round < 6; ++round) {
         std::vector<physics::Body> bodies;
@@ -180,7 +175,7 @@ GeneratedWorld generate_world(const GenerateOptions& options, const std::string&
         world.settle_steps = settled.steps;
         world.max_penetration_m = settled.max_penetration_m;
         write_and_load(work_dir, scene_text(head, layout, structure, rested, palette), &scene);
-        const auto hit = physics::first_path_collision(statics_of(scene.world), robot, positions);
+        const auto hit = physics::first_path_collision(sim::static_meshes(scene.world), robot, positions);
         if (!hit) {
           clutter = rested;
           break;
@@ -195,7 +190,7 @@ GeneratedWorld generate_world(const GenerateOptions& options, const std::string&
     }
     world.scene_text = scene_text(head, layout, structure, clutter, palette);
     write_and_load(work_dir, world.scene_text, &scene);
-    if (physics::first_path_collision(statics_of(scene.world), robot,
+    if (physics::first_path_collision(sim::static_meshes(scene.world), robot,
                                       robot_positions(scene, layout.path)))
       continue;  // six rounds did not clear it: draw another layout
     std::filesystem::remove(std::filesystem::path(work_dir) / "check.scene");
