@@ -13,8 +13,8 @@
 namespace evg::physics {
 namespace {
 
-/// Solver passes per step: Bullet's 10 leave a tall box dropped flat skidding 2 cm as it
-/// lands; 50 keep it within 5 mm, and stacks stand without creeping.
+/// Solver passes per step: with 20, a box 0.4 m tall dropped flat from 0.5 m skids 2 cm as it
+/// lands; 50 keep it within 6 mm.
 constexpr int kSolverIterations = 50;
 /// A convex pair touching at a single point is perturbed (kPerturbations times) to find more
 /// contact points in the same step: a face landing on the floor then touches it along its

@@ -192,6 +192,18 @@ TEST(Settle, AnUprightCylinderStandsOnItsEndAndAThinOpenShelfHoldsABox) {
   EXPECT_NEAR(r.T_world_body[1].translation().z(), 0.5 + half.z(), kPenetrationLimit);
 }
 
+TEST(Settle, ASmallFastBodyDoesNotPassThroughAThinShelf) {
+  // A 2 cm cube dropped from 3 m above a zero-thickness shelf meets it at 7.7 m/s: 3.2 cm a
+  // step, more than its own size.
+  const StaticMesh shelf =
+      testing::quad_mesh("shelf", Vec3(-0.5, -0.5, 0.5), Vec3(1, 0, 0), Vec3(0, 1, 0));
+  const Vec3 half(0.01, 0.01, 0.01);
+  const SettleResult r =
+      settle({floor_slab(), shelf}, {box_body("die", half, make_pose(Vec3(0.1, 0, 3.5), 0))});
+  expect_at_rest(r);
+  EXPECT_NEAR(r.T_world_body[0].translation().z(), 0.5 + half.z(), kPenetrationLimit);
+}
+
 /// A mixed set: boxes, a chair, cylinders and a 64-point hull, partly dropped onto each other.
 std::vector<Body> clutter() {
   std::vector<Body> bodies;
