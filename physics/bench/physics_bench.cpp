@@ -136,8 +136,8 @@ StaticMesh foliage(const std::string& name, const Vec3& c, int n) {
 }
 
 void BM_RobotPath100Stops(benchmark::State& state) {
-  // The room with two plants of 20 000 leaves each and four pillars; 100 stops 0.2 m apart on
-  // a loop 1.8 m from the room's centre, clear of everything.
+  // The room with two plants of 20 000 leaves each and four pillars; 100 stops 0.11 m apart on
+  // a loop 1.8 m from the room's centre, clear of everything (595 placements of the robot).
   std::vector<StaticMesh> world = room();
   world.push_back(foliage("plant_a", Vec3(-2.4, -2.4, 1.0), 20000));
   world.push_back(foliage("plant_b", Vec3(2.4, 2.4, 1.0), 20000));
