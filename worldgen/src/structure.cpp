@@ -115,12 +115,13 @@ Structure make_structure(const Layout& layout, const Raster& raster, Rng& rng,
     s.ceilings.push_back({Vec2(metres(r.x0), metres(r.y0)), Vec2(metres(r.x1), metres(r.y1)),
                           cm / 100.0});
 
-  // Lights: one per 3 m of each corridor or branch, one per room, just under its ceiling.
+  // Lights: one per 4 m of each corridor or branch, one per room, just under its ceiling
+  // (every light costs a shadow ray per rendered sample: simulation time grows with them).
   for (const Zone& z : layout.zones) {
     if (z.kind == ZoneKind::kDoorway) continue;
     const double w = metres(z.rect.x1 - z.rect.x0), h = metres(z.rect.y1 - z.rect.y0);
-    const int nx = z.kind == ZoneKind::kRoom ? 1 : std::max(1, int(std::round(w / 3.0)));
-    const int ny = z.kind == ZoneKind::kRoom ? 1 : std::max(1, int(std::round(h / 3.0)));
+    const int nx = z.kind == ZoneKind::kRoom ? 1 : std::max(1, int(std::round(w / 4.0)));
+    const int ny = z.kind == ZoneKind::kRoom ? 1 : std::max(1, int(std::round(h / 4.0)));
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i)
         s.lights.emplace_back(metres(z.rect.x0) + w * (i + 0.5) / nx,
