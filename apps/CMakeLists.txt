@@ -7,7 +7,7 @@ add_executable(evgrid
   evgrid/cmd_stress_registration.cpp)
 target_link_libraries(evgrid PRIVATE evg::warnings evg::core evg::io evg::sim evg::stereo
                       evg::calibrate evg::evidence evg::map evg::colour evg::views evg::export
-                      evg::learn evg::register evg::training evg::metrics CLI11::CLI11
+                      evg::learn evg::register evg::training evg::batch evg::metrics CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 set_target_properties(evgrid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # stress-registration draws its plot with this script (python3 and matplotlib).
