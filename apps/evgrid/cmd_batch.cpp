@@ -48,7 +48,7 @@ struct Job : batch::ManifestJob {
   JobState state = JobState::kWaiting;
   pid_t pid = -1;
   std::chrono::steady_clock::time_point started;
-  double seconds = 0, peak_mib = 0;
+  double seconds = 0, cpu_seconds = 0, peak_mib = 0;
 };
 
 /// Where one manifest's jobs run and keep their state.
@@ -213,19 +213,27 @@ void run_local(const BatchArgs& a) {
       --running;
       ++settled;
       j.seconds = seconds_since(j.started);
+      j.cpu_seconds = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                      1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
       j.peak_mib = usage.ru_maxrss / 1024.0;
-      const bool ok =
-          WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::is_directory(layout.out(j));
-      if (ok) {
+      std::string why;  // empty: the job succeeded
+      if (WIFSIGNALED(status))
+        why = "killed by signal " + std::to_string(WTERMSIG(status));
+      else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        why = "exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+      else if (!fs::is_directory(layout.out(j)))
+        why = "exit 0 but no output folder";
+      if (why.empty()) {
         io::write_atomically(layout.marker(j).string(),
                              [&](const std::string& tmp) { std::ofstream(tmp) << j.text << "\n"; });
         j.state = JobState::kDone;
       } else {
         j.state = JobState::kFailed;
+        why = ", " + why + ", log " + layout.log(j).string();
       }
-      std::printf("[%zu/%zu] %-7s  line %d: %s  (%.1f s, peak %.0f MiB%s%s)\n", settled, total,
-                  name(j.state), j.line, j.text.c_str(), j.seconds, j.peak_mib, ok ? "" : ", log ",
-                  ok ? "" : layout.log(j).c_str());
+      std::printf("[%zu/%zu] %-7s  line %d: %s  (%.2f s, %.2f s CPU, peak %.0f MiB%s)\n", settled,
+                  total, name(j.state), j.line, j.text.c_str(), j.seconds, j.cpu_seconds,
+                  j.peak_mib, why.c_str());
       std::fflush(stdout);
     }
   }

@@ -5,9 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "batch_test_files.hpp"
 #include "evg/test/cli_run.hpp"
 #include "evg/test/temp_dir.hpp"
 
@@ -20,19 +19,9 @@ CliRun evgrid(const std::string& args, const evg::test::TempDir& tmp) {
   return evg::test::run_cli(EVG_EVGRID, args, tmp);
 }
 
-std::string sim_line(const std::string& out, int seed) {
-  return "simulate " + std::string(EVG_SOURCE_DIR) + "/scenes/hallway.scene --out " + out +
-         " --quick --no-pictures --seed " + std::to_string(seed) + "\n";
-}
-
-void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::string bytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using evg::test::bytes;
+using evg::test::sim_line;
+using evg::test::write;
 
 void expect_same_tree(const fs::path& a, const fs::path& b) {
   std::size_t files = 0;

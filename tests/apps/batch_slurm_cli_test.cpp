@@ -6,9 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "batch_test_files.hpp"
 #include "evg/test/cli_run.hpp"
 #include "evg/test/temp_dir.hpp"
 
@@ -17,19 +16,9 @@ namespace fs = std::filesystem;
 
 using evg::test::CliRun;
 
-std::string sim_line(const std::string& out, int seed) {
-  return "simulate " + std::string(EVG_SOURCE_DIR) + "/scenes/hallway.scene --out " + out +
-         " --quick --no-pictures --seed " + std::to_string(seed) + "\n";
-}
-
-void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::string bytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using evg::test::bytes;
+using evg::test::sim_line;
+using evg::test::write;
 
 /// evgrid with PATH set to `path` (the stand-in sbatch's folder, or none).
 CliRun evgrid_with_path(const std::string& path, const std::string& args,

@@ -42,7 +42,13 @@ mkdir -p "$tmp"/{munge,state,spool,log,work}
 daemons=()  # pids, stopped last-started first
 jobs_submitted=()
 cleanup() {
-  [ "${#jobs_submitted[@]}" -gt 0 ] && scancel "${jobs_submitted[@]}" 2>/dev/null
+  if [ "${#jobs_submitted[@]}" -gt 0 ]; then  # cancelled tasks end before their daemons do
+    scancel "${jobs_submitted[@]}" 2>/dev/null
+    for _ in $(seq 50); do
+      [ -z "$(squeue -h 2>/dev/null)" ] && break
+      sleep 0.2
+    done
+  fi
   for ((i = ${#daemons[@]} - 1; i >= 0; i--)); do kill "${daemons[i]}" 2>/dev/null; done
   for _ in $(seq 50); do
     alive=0
