@@ -61,6 +61,7 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
+trap 'exit 1' TERM INT HUP  # a ctest timeout or ^C still runs cleanup
 
 # munge: a fresh key, its own socket
 head -c 1024 /dev/urandom > "$tmp/munge/munge.key"
