@@ -113,6 +113,13 @@ BodyShape make_body_shape(const Body& body) {
     parts_at_body.addChildShape(T_body_child[i], s.parts.back().get());
     masses.push_back(body.mass_kg * part_volume(body.parts[i]) / total_volume);
   }
+  if (body.parts.size() == 1) {
+    // One convex part is the body's shape itself, with its own frame: Bullet sweeps convex
+    // shapes for continuous collision, never compounds.
+    s.T_body_com = T_body_child[0];
+    s.parts[0]->calculateLocalInertia(body.mass_kg, s.inertia);
+    return s;
+  }
   parts_at_body.calculatePrincipalAxisTransform(masses.data(), s.T_body_com, s.inertia);
   // The rigid body's frame must be its principal axes at the centre of mass.
   s.compound = std::make_unique<btCompoundShape>(false, int(body.parts.size()));

@@ -29,13 +29,17 @@ struct StaticShape {
 /// Validates and builds every static mesh that has triangles (empty ones collide with nothing).
 [[nodiscard]] std::vector<StaticShape> make_static_shapes(const std::vector<StaticMesh>& statics);
 
-/// A body as a compound shape whose frame is its principal axes at its centre of mass.
+/// A body's shape: its one convex part, or a compound of its parts whose frame is their
+/// principal axes at the centre of mass.
 struct BodyShape {
   std::vector<std::unique_ptr<btCollisionShape>> parts;
-  std::unique_ptr<btCompoundShape> compound;
-  btTransform T_body_com;  ///< the compound's frame in the body frame
-  btVector3 inertia;       ///< principal moments [kg m^2]
-  double min_size_m = 0;   ///< smallest extent of any part (for continuous collision)
+  std::unique_ptr<btCompoundShape> compound;  ///< null for a body of one part
+  btTransform T_body_com;                     ///< the shape's frame in the body frame
+  [[nodiscard]] btCollisionShape* shape() const {
+    return compound ? compound.get() : parts.front().get();
+  }
+  btVector3 inertia;      ///< principal moments [kg m^2]
+  double min_size_m = 0;  ///< smallest extent of any part (for continuous collision)
 };
 
 /// Validates `body` and builds its shape; parts share the mass by volume.

@@ -77,13 +77,14 @@ void add_bodies(DynamicsWorld& w, const std::vector<Body>& bodies, const SettleP
     w.motion_states.push_back(std::make_unique<btDefaultMotionState>(
         detail::to_bt(bodies[i].T_world_body) * s.T_body_com));
     btRigidBody::btRigidBodyConstructionInfo info(bodies[i].mass_kg, w.motion_states.back().get(),
-                                                  s.compound.get(), s.inertia);
+                                                  s.shape(), s.inertia);
     info.m_friction = p.friction;
     info.m_restitution = p.restitution;
     if (rounded(bodies[i])) info.m_rollingFriction = info.m_spinningFriction = p.rolling_friction_m;
     auto rigid = std::make_unique<btRigidBody>(info);
     rigid->setActivationState(DISABLE_DEACTIVATION);
-    // Continuous collision, so that a fast small body cannot pass through a thin surface.
+    // Continuous collision, so that a fast small body cannot pass through a thin surface
+    // (Bullet sweeps bodies of one convex part only; compounds are not swept).
     rigid->setCcdMotionThreshold(0.5 * s.min_size_m);
     rigid->setCcdSweptSphereRadius(0.4 * s.min_size_m);
     w.world.addRigidBody(rigid.get());
@@ -130,6 +131,9 @@ SettleResult settle(const std::vector<StaticMesh>& statics, const std::vector<Bo
   DynamicsWorld w;
   w.world.setGravity(btVector3(0, 0, -params.gravity_m_s2));
   w.world.getSolverInfo().m_numIterations = kSolverIterations;
+  // Bullet ignores a swept hit unless the step moves the body more than this into the surface
+  // (default 4 cm, more than a small body moves in a step): 1 mm.
+  w.world.getDispatchInfo().m_allowedCcdPenetration = 0.001;
   add_statics(w, statics, params);
   add_bodies(w, bodies, params);
 

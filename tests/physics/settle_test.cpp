@@ -192,16 +192,22 @@ TEST(Settle, AnUprightCylinderStandsOnItsEndAndAThinOpenShelfHoldsABox) {
   EXPECT_NEAR(r.T_world_body[1].translation().z(), 0.5 + half.z(), kPenetrationLimit);
 }
 
-TEST(Settle, ASmallFastBodyDoesNotPassThroughAThinShelf) {
-  // A 2 cm cube dropped from 3 m above a zero-thickness shelf meets it at 7.7 m/s: 3.2 cm a
-  // step, more than its own size.
+TEST(Settle, SmallFastBodiesDoNotPassThroughAThinShelf) {
+  // 1 cm cubes dropped from 3 m onto a zero-thickness shelf meet it at 7.7 m/s: 3.2 cm a step,
+  // three times their size, so at most of these drop heights a step carries them from above
+  // the shelf to below it without touching it (seven of the eight fell through the shelf and
+  // the floor slab before the sweep's allowance was cut to 1 mm).
   const StaticMesh shelf =
-      testing::quad_mesh("shelf", Vec3(-0.5, -0.5, 0.5), Vec3(1, 0, 0), Vec3(0, 1, 0));
-  const Vec3 half(0.01, 0.01, 0.01);
-  const SettleResult r =
-      settle({floor_slab(), shelf}, {box_body("die", half, make_pose(Vec3(0.1, 0, 3.5), 0))});
+      testing::quad_mesh("shelf", Vec3(-1, -0.5, 0.5), Vec3(2, 0, 0), Vec3(0, 1, 0));
+  const Vec3 half(0.005, 0.005, 0.005);
+  std::vector<Body> dice;
+  for (int i = 0; i < 8; ++i)
+    dice.push_back(box_body("die" + std::to_string(i), half,
+                            make_pose(Vec3(-0.7 + 0.2 * i, 0, 3.5 + 0.004 * i), 0)));
+  const SettleResult r = settle({floor_slab(), shelf}, dice);
   expect_at_rest(r);
-  EXPECT_NEAR(r.T_world_body[0].translation().z(), 0.5 + half.z(), kPenetrationLimit);
+  for (std::size_t i = 0; i < dice.size(); ++i)
+    EXPECT_NEAR(r.T_world_body[i].translation().z(), 0.5 + half.z(), kPenetrationLimit) << i;
 }
 
 /// A mixed set: boxes, a chair, cylinders and a 64-point hull, partly dropped onto each other.
