@@ -195,8 +195,8 @@ TEST(Settle, AnUprightCylinderStandsOnItsEndAndAThinOpenShelfHoldsABox) {
 TEST(Settle, SmallFastBodiesDoNotPassThroughAThinShelf) {
   // 1 cm cubes dropped from 3 m onto a zero-thickness shelf meet it at 7.7 m/s: 3.2 cm a step,
   // three times their size, so at most of these drop heights a step carries them from above
-  // the shelf to below it without touching it (seven of the eight fell through the shelf and
-  // the floor slab before the sweep's allowance was cut to 1 mm).
+  // the shelf to below it without touching it (seven of the eight fell through the shelf, six
+  // through the floor slab too, before the sweep's allowance was cut to 1 mm).
   const StaticMesh shelf =
       testing::quad_mesh("shelf", Vec3(-1, -0.5, 0.5), Vec3(2, 0, 0), Vec3(0, 1, 0));
   const Vec3 half(0.005, 0.005, 0.005);
