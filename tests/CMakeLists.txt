@@ -25,7 +25,7 @@ endfunction()
 
 # Analytic scenes and helpers shared by the test suites.
 add_subdirectory(support)
-foreach(dir core sim mapper metrics training apps)
+foreach(dir core sim mapper metrics training viewer apps)
   add_subdirectory(${dir})
 endforeach()
 

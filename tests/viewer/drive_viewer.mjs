@@ -1,0 +1,186 @@
+// Drives the `evgrid view` page in headless chromium (cdp.mjs).
+//   check:   the test. Counts what the page draws against the run's own files (read here, not
+//            through evgrid), flips the truth switch, the slider and a band and checks that the
+//            picture changes, opens a stop's images, walks, and saves screenshots.
+//   measure: load time and frames per second for docs/performance.md.
+// node drive_viewer.mjs check|measure --url URL [--run RUN] [--chromium PATH]
+//                       [--screenshots DIR] [--seconds 5] [--width 960 --height 640]
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { Browser } from './cdp.mjs';
+
+const mode = process.argv[2];
+const option = (name, fallback) => {
+  const i = process.argv.indexOf(`--${name}`);
+  return i > 0 ? process.argv[i + 1] : fallback;
+};
+const url = option('url');
+const chromium = option('chromium', '/usr/bin/chromium');
+const width = Number(option('width', 960));
+const height = Number(option('height', 640));
+
+let failures = 0;
+const expect = (ok, what) => {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) ++failures;
+};
+
+// An evgrid grid file (docs/grid-format.md): spec and cells.
+function readGrid(path) {
+  const b = readFileSync(path);
+  if (b.toString('latin1', 0, 8) !== 'EVGGRID1') throw new Error(`${path}: not a grid`);
+  const type = b.readUInt32LE(12);
+  const dims = [b.readInt32LE(16), b.readInt32LE(20), b.readInt32LE(24)];
+  const cellSize = b.readDoubleLE(32);
+  const origin = [b.readDoubleLE(40), b.readDoubleLE(48), b.readDoubleLE(56)];
+  const count = dims[0] * dims[1] * dims[2];
+  const bytes = b.subarray(80);
+  const cells = type === 2
+    ? new Float32Array(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + 4 * count))
+    : new Uint8Array(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + count));
+  return { dims, cellSize, origin, cells };
+}
+
+// What the page should draw, from the run's files: per mode, the heights of the drawn cells.
+function expectedCells(run) {
+  const grid = readGrid(join(run, 'map.evg'));
+  const truth = readGrid(join(run, 'dataset', 'truth', 'occupancy.evg'));
+  const dataset = JSON.parse(readFileSync(join(run, 'dataset', 'dataset.json'), 'utf8'));
+  const [nx, ny] = grid.dims;
+  const heights = { colour: [], truth: [] };
+  for (let n = 0; n < grid.cells.length; ++n) {
+    const occupied = grid.cells[n] > 0.5;
+    const t = truth.cells[n];
+    const missedOrFalseFree = !occupied && (t & 1) && (t & 2);
+    if (!occupied && !missedOrFalseFree) continue;
+    const k = Math.floor(n / (nx * ny));
+    const h = grid.origin[2] + (k + 0.5) * grid.cellSize - dataset.floor_z;
+    heights.truth.push(h);
+    if (occupied) heights.colour.push(h);
+  }
+  const stops = new Set(dataset.views.filter((v) => v.kind === 'ground').map((v) => v.stop));
+  return { heights, stops: stops.size };
+}
+
+const within = (hs, lo, hi) => hs.filter((h) => h >= lo && h < hi).length;
+
+async function pixels(browser) {
+  const p = await browser.evaluate('evgViewer.pixels()');
+  return Buffer.from(p.rgba, 'base64');
+}
+
+// Share of pixels that differ by more than 24 grey levels in some channel.
+function changed(a, b) {
+  let n = 0;
+  for (let i = 0; i < a.length; i += 4)
+    if (Math.abs(a[i] - b[i]) > 24 || Math.abs(a[i + 1] - b[i + 1]) > 24 ||
+        Math.abs(a[i + 2] - b[i + 2]) > 24) ++n;
+  return n / (a.length / 4);
+}
+
+async function load(browser) {
+  await browser.navigate(url);
+  const state = await browser.waitFor(
+    "document.body && ['1', 'error'].includes(document.body.dataset.ready) && document.body.dataset.ready");
+  if (state !== '1') throw new Error(`the page failed: ${await browser.evaluate('evgViewer.error')}`);
+}
+
+async function check(browser) {
+  const run = option('run');
+  const shots = option('screenshots');
+  mkdirSync(shots, { recursive: true });
+  const shoot = async (name) => writeFileSync(join(shots, name), await browser.screenshot());
+  const want = expectedCells(run);
+  await load(browser);
+  expect(true, `the page says it is ready after ${Math.round(await browser.evaluate('evgViewer.loadMs'))} ms`);
+
+  const drawn = await browser.evaluate('evgViewer.drawnCells()');
+  expect(drawn === want.heights.colour.length && drawn > 0,
+         `colour mode draws the grid's ${want.heights.colour.length} occupied cells (page: ${drawn})`);
+  const colourPixels = await pixels(browser);
+  await shoot('viewer-colour.png');
+
+  await browser.evaluate("evgViewer.setMode('truth')");
+  const drawnTruth = await browser.evaluate('evgViewer.drawnCells()');
+  expect(drawnTruth === want.heights.truth.length,
+         `truth mode adds the missed and false free cells: ${want.heights.truth.length} (page: ${drawnTruth})`);
+  const keyItems = await browser.evaluate(
+    "document.getElementById('key').hidden ? 0 : document.querySelectorAll('#key li').length");
+  expect(keyItems === 5, `the key shows the five drawn verdicts (page: ${keyItems})`);
+  const truthPixels = await pixels(browser);
+  const truthChange = changed(colourPixels, truthPixels);
+  expect(truthChange > 0.01, `the truth switch changes ${(100 * truthChange).toFixed(1)}% of the pixels`);
+  await shoot('viewer-truth.png');
+
+  await browser.evaluate('evgViewer.setSlider(0.5)');
+  const visible = await browser.evaluate('evgViewer.visibleCells()');
+  const wantVisible = within(want.heights.truth, -Infinity, 0.5);
+  expect(visible === wantVisible && visible < drawnTruth,
+         `the slider at 0.5 m leaves the ${wantVisible} cells below it (page: ${visible})`);
+  const cutPixels = await pixels(browser);
+  const cutChange = changed(truthPixels, cutPixels);
+  expect(cutChange > 0.01, `the slider changes ${(100 * cutChange).toFixed(1)}% of the pixels`);
+  await shoot('viewer-truth-cut.png');
+
+  await browser.evaluate("evgViewer.setBand('knee')");
+  const knee = await browser.evaluate('evgViewer.visibleCells()');
+  const wantKnee = within(want.heights.truth, 0.15, 0.8);
+  expect(knee === wantKnee, `the knee band keeps its ${wantKnee} cells (page: ${knee})`);
+  await browser.evaluate("evgViewer.setBand('all')");
+  await browser.evaluate("evgViewer.setMode('colour')");
+
+  const stops = await browser.evaluate('evgViewer.stops');
+  expect(stops === want.stops && stops > 0, `the page marks the run's ${want.stops} stops (page: ${stops})`);
+  const images = await browser.evaluate(`(async () => {
+    const imgs = evgViewer.selectStop(0);
+    await Promise.all(imgs.map((i) => i.decode().catch(() => null)));
+    return imgs.map((i) => i.naturalWidth);
+  })()`);
+  expect(images.length > 0 && images.every((w) => w > 0),
+         `clicking stop 0 shows its ${images.length} view images (widths ${[...new Set(images)]})`);
+  await shoot('viewer-stop.png');
+  await browser.evaluate('evgViewer.selectStop(-1)');
+
+  const orbitPixels = await pixels(browser);
+  await browser.evaluate("evgViewer.setNavigation('walk')");
+  const walkPixels = await pixels(browser);
+  const walkChange = changed(orbitPixels, walkPixels);
+  expect(walkChange > 0.05, `walking changes the view (${(100 * walkChange).toFixed(1)}% of the pixels)`);
+  await shoot('viewer-walk.png');
+}
+
+async function measure(browser) {
+  const seconds = Number(option('seconds', 5));
+  const t0 = Date.now();
+  await load(browser);
+  const result = {
+    loadMs: await browser.evaluate('evgViewer.loadMs'),
+    loadWallMs: Date.now() - t0,
+    timings: await browser.evaluate('evgViewer.timings'),
+    drawnCells: await browser.evaluate('evgViewer.drawnCells()'),
+    renderer: await browser.evaluate(`(() => { const gl = document.createElement('canvas').getContext('webgl2');
+      const e = gl.getExtension('WEBGL_debug_renderer_info');
+      return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER); })()`),
+    orbit: await browser.evaluate(`evgViewer.measureFps(${seconds})`),
+  };
+  await browser.evaluate("evgViewer.setMode('truth')");
+  result.truthDrawnCells = await browser.evaluate('evgViewer.drawnCells()');
+  result.truthOrbit = await browser.evaluate(`evgViewer.measureFps(${seconds})`);
+  console.log(JSON.stringify(result, null, 1));
+}
+
+const browser = await Browser.launch(chromium, { width, height });
+try {
+  if (mode === 'check') await check(browser);
+  else if (mode === 'measure') await measure(browser);
+  else throw new Error('usage: drive_viewer.mjs check|measure --url URL ...');
+} catch (e) {
+  console.log(`FAIL ${e.message}`);
+  ++failures;
+} finally {
+  await browser.close();
+}
+if (failures) {
+  console.log(`${failures} check(s) failed`);
+  process.exit(1);
+}
