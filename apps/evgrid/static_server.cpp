@@ -40,7 +40,13 @@ void serve_until_interrupted(const StaticSite& site, int port,
       res.status = 404;
       return;
     }
-    res.set_content(read_file(std::filesystem::path(site.extra_dir) / *it), "image/png");
+    const std::filesystem::path file = std::filesystem::path(site.extra_dir) / *it;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec)) {
+      res.status = 404;
+      return;
+    }
+    res.set_content(read_file(file), "image/png");
   });
   const int bound = port == 0 ? server.bind_to_any_port("127.0.0.1")
                               : (server.bind_to_port("127.0.0.1", port) ? port : -1);

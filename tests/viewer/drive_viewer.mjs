@@ -94,26 +94,31 @@ async function check(browser) {
   await load(browser);
   expect(true, `the page says it is ready after ${Math.round(await browser.evaluate('evgViewer.loadMs'))} ms`);
 
-  const drawn = await browser.evaluate('evgViewer.drawnCells()');
-  expect(drawn === want.heights.colour.length && drawn > 0,
-         `colour mode draws the grid's ${want.heights.colour.length} occupied cells (page: ${drawn})`);
+  // Full detail, everything in view: every cell of the mode's set is one point drawn.
+  await browser.evaluate("evgViewer.setDetail('full')");
   const colourPixels = await pixels(browser);
+  const drawn = await browser.evaluate('evgViewer.drawnPoints()');
+  const chunks = await browser.evaluate('evgViewer.chunks');
+  expect(drawn.chunks === chunks, `the first view holds all ${chunks} chunks of cells (${drawn.chunks} in view)`);
+  expect(drawn.points === want.heights.colour.length && drawn.points > 0,
+         `colour mode draws the grid's ${want.heights.colour.length} occupied cells (page: ${drawn.points})`);
   await shoot('viewer-colour.png');
-
-  await browser.evaluate("evgViewer.setMode('truth')");
-  const drawnTruth = await browser.evaluate('evgViewer.drawnCells()');
+  await browser.evaluate("document.getElementById('mode-truth').click()");  // the switch
+  const truthPixels = await pixels(browser);
+  const drawnTruth = (await browser.evaluate('evgViewer.drawnPoints()')).points;
   expect(drawnTruth === want.heights.truth.length,
          `truth mode adds the missed and false free cells: ${want.heights.truth.length} (page: ${drawnTruth})`);
   const keyItems = await browser.evaluate(
     "document.getElementById('key').hidden ? 0 : document.querySelectorAll('#key li').length");
   expect(keyItems === 5, `the key shows the five drawn verdicts (page: ${keyItems})`);
-  const truthPixels = await pixels(browser);
   const truthChange = changed(colourPixels, truthPixels);
   expect(truthChange > 0.01, `the truth switch changes ${(100 * truthChange).toFixed(1)}% of the pixels`);
   await shoot('viewer-truth.png');
 
   await browser.evaluate('evgViewer.setSlider(0.5)');
   const visible = await browser.evaluate('evgViewer.visibleCells()');
+  const cut = await browser.evaluate('evgViewer.cut()');
+  expect(cut.max === 0.5, `the slider cuts at 0.5 m (page: ${cut.max})`);
   const wantVisible = within(want.heights.truth, -Infinity, 0.5);
   expect(visible === wantVisible && visible < drawnTruth,
          `the slider at 0.5 m leaves the ${wantVisible} cells below it (page: ${visible})`);
@@ -122,22 +127,34 @@ async function check(browser) {
   expect(cutChange > 0.01, `the slider changes ${(100 * cutChange).toFixed(1)}% of the pixels`);
   await shoot('viewer-truth-cut.png');
 
-  await browser.evaluate("evgViewer.setBand('knee')");
+  await browser.evaluate("document.querySelector('button[data-band=knee]').click()");
   const knee = await browser.evaluate('evgViewer.visibleCells()');
   const wantKnee = within(want.heights.truth, 0.15, 0.8);
   expect(knee === wantKnee, `the knee band keeps its ${wantKnee} cells (page: ${knee})`);
   await browser.evaluate("evgViewer.setBand('all')");
   await browser.evaluate("evgViewer.setMode('colour')");
+  await browser.evaluate("evgViewer.setDetail('auto')");
+  await pixels(browser);
+  const coarse = await browser.evaluate('evgViewer.drawnPoints()');
+  expect(coarse.points > 0 && coarse.points <= drawn.points,
+         `levels of detail draw ${coarse.points} points for the ${drawn.points} cells (per level ${coarse.levels})`);
 
   const stops = await browser.evaluate('evgViewer.stops');
   expect(stops === want.stops && stops > 0, `the page marks the run's ${want.stops} stops (page: ${stops})`);
+  // Click stop 0 where it is drawn (picking by ray), then wait for its images to load.
+  const at = await browser.evaluate('evgViewer.stopOnScreen(0)');
+  for (const type of ['mouseMoved', 'mousePressed', 'mouseReleased'])
+    await browser.send('Input.dispatchMouseEvent',
+                       { type, x: at.x, y: at.y, button: 'left', buttons: type === 'mousePressed' ? 1 : 0, clickCount: 1 });
+  const selected = await browser.evaluate('evgViewer.selectedStop()');
+  expect(selected === 0, `clicking stop 0 on the page selects it (selected: ${selected})`);
   const images = await browser.evaluate(`(async () => {
-    const imgs = evgViewer.selectStop(0);
+    const imgs = [...document.querySelectorAll('#stop-images img')];
     await Promise.all(imgs.map((i) => i.decode().catch(() => null)));
-    return imgs.map((i) => i.naturalWidth);
+    return document.getElementById('stop-panel').hidden ? [] : imgs.map((i) => i.naturalWidth);
   })()`);
   expect(images.length > 0 && images.every((w) => w > 0),
-         `clicking stop 0 shows its ${images.length} view images (widths ${[...new Set(images)]})`);
+         `the stop's ${images.length} view images load from the server (widths ${[...new Set(images)]})`);
   await shoot('viewer-stop.png');
   await browser.evaluate('evgViewer.selectStop(-1)');
 

@@ -32,10 +32,10 @@ void write_text(const std::string& path, const std::string& text) {
 
 /// RUN/map.evg (3 occupied cells, 2 coloured), RUN/dataset with truth (one missed cell), two
 /// stops of two views each plus an overhead view, RUN/scores.json; a fake bundled page.
-struct Run {
+struct SmallRun {
   evg::test::TempDir tmp;
   std::string run = tmp.file("run"), web = tmp.file("web");
-  Run() {
+  SmallRun() {
     const std::string ds = run + "/dataset";
     fs::create_directories(ds + "/truth");
     io::Dataset d;
@@ -50,22 +50,24 @@ struct Run {
         v.stop = stop;
         v.heading_rad = h * kPi / 2;
         v.T_world_rig = make_pose(Vec3(1.0 + stop, 1.0, 0.5), v.heading_rad);
-        v.plain = {"images/" + v.id + "/cam0_plain.png"};
+        for (int cam = 0; cam < 3; ++cam)
+          v.plain.push_back("images/" + v.id + "/cam" + std::to_string(cam) + "_plain.png");
         d.views.push_back(v);
       }
     io::ViewRecord over;
     over.id = "v100";
     over.kind = io::ViewKind::kOverhead;
     over.T_world_rig = make_pose(Vec3(1, 1, 3), 0);
-    over.plain = {"../outside.png"};  // a path that leaves the data set
+    // Paths that leave the data set, and one that stays.
+    over.plain = {"../outside.png", "/etc/passwd", "images/v100/cam2_plain.png"};
     d.views.push_back(over);
     io::write_dataset(ds, d);
     ImageU8 image(4, 3, 3);
-    for (int i = 0; i < 4; ++i) {
-      const std::string path = ds + "/" + d.views[i].plain[0];
-      fs::create_directories(fs::path(path).parent_path());
-      io::write_png(path, image);
-    }
+    for (int i = 0; i < 4; ++i)
+      for (const auto& rel : d.views[i].plain) {
+        fs::create_directories(fs::path(ds + "/" + rel).parent_path());
+        io::write_png(ds + "/" + rel, image);
+      }
     DenseGrid<std::uint8_t> truth(spec(), kTruthObserved);
     DenseGrid<float> grid(spec(), -1.0f);
     for (std::size_t n : {3, 30, 60}) {
@@ -98,7 +100,7 @@ nlohmann::json read_json(const std::string& path) {
 }
 
 TEST(ViewerRunFiles, FindsGridColoursDatasetTruthAndScores) {
-  Run r;
+  SmallRun r;
   const RunFiles f = find_run_files(r.run);
   EXPECT_EQ(f.grid_path, r.run + "/map.evg");
   EXPECT_EQ(f.colours_path, r.run + "/map.colour.evc");
@@ -108,7 +110,7 @@ TEST(ViewerRunFiles, FindsGridColoursDatasetTruthAndScores) {
 }
 
 TEST(ViewerRunFiles, TakesTheOneGridOfAnotherNameAndADataSetFolderAsTheRun) {
-  Run r;
+  SmallRun r;
   fs::rename(r.run + "/map.evg", r.run + "/other.evg");
   EXPECT_EQ(find_run_files(r.run).grid_path, r.run + "/other.evg");
   io::write_grid(r.run + "/second.evg", DenseGrid<float>(spec(), 0.0f));
@@ -125,7 +127,7 @@ TEST(ViewerRunFiles, RefusesAFolderWithNothingToShowAndNoFolder) {
 }
 
 TEST(ViewerExport, WritesSceneCellsScoresImagesAndThePage) {
-  Run r;
+  SmallRun r;
   ExportOptions o;
   o.web_dir = r.web;
   const std::string out = r.tmp.file("out");
@@ -133,12 +135,14 @@ TEST(ViewerExport, WritesSceneCellsScoresImagesAndThePage) {
   EXPECT_EQ(s.occupied, 3u);
   EXPECT_EQ(s.cells, 4u);
   EXPECT_EQ(s.stops, 2u);
-  EXPECT_EQ(s.images.size(), 4u);
-  ASSERT_EQ(s.notes.size(), 1u);  // the overhead image outside the data set
+  EXPECT_EQ(s.images.size(), 13u);  // 4 x 3 ground, 1 overhead
+  ASSERT_EQ(s.notes.size(), 2u);     // the overhead images outside the data set
   EXPECT_NE(s.notes[0].find("../outside.png"), std::string::npos);
+  EXPECT_NE(s.notes[1].find("/etc/passwd"), std::string::npos);
   EXPECT_TRUE(fs::exists(out + "/index.html"));
   EXPECT_TRUE(fs::exists(out + "/viewer.js"));
-  EXPECT_TRUE(fs::exists(out + "/dataset/images/v003/cam0_plain.png"));
+  EXPECT_TRUE(fs::exists(out + "/dataset/images/v003/cam2_plain.png"));
+  EXPECT_FALSE(fs::exists(out + "/dataset/images/v100"));  // linked but not in the data set
   EXPECT_TRUE(fs::exists(out + "/data/scores.json"));
   EXPECT_EQ(fs::file_size(out + "/data/cells.bin"), 40u);
   const auto scene = read_json(out + "/data/scene.json");
@@ -156,14 +160,15 @@ TEST(ViewerExport, WritesSceneCellsScoresImagesAndThePage) {
   EXPECT_DOUBLE_EQ(scene["stops"][1]["position"][0].get<double>(), 2.0);
   EXPECT_NEAR(scene["stops"][0]["views"][1]["yaw_rad"].get<double>(), kPi / 2, 1e-12);
   EXPECT_EQ(scene["stops"][0]["views"][0]["images"][0], "dataset/images/v000/cam0_plain.png");
-  EXPECT_EQ(scene["overhead"][0]["images"].size(), 0u);
+  EXPECT_EQ(scene["overhead"][0]["images"],
+            nlohmann::json::array({"dataset/images/v100/cam2_plain.png"}));
   EXPECT_EQ(scene["bands"].size(), 3u);
   EXPECT_EQ(scene["verdicts"][0]["name"], "false free");
   EXPECT_EQ(scene["verdicts"][0]["rgb"], nlohmann::json::array({230, 25, 25}));
 }
 
 TEST(ViewerExport, WithoutImagesOrTruthItSaysWhatIsMissing) {
-  Run r;
+  SmallRun r;
   fs::remove(r.run + "/dataset/truth/occupancy.evg");
   ExportOptions o;
   o.web_dir = r.web;
@@ -179,7 +184,7 @@ TEST(ViewerExport, WithoutImagesOrTruthItSaysWhatIsMissing) {
 }
 
 TEST(ViewerExport, AnUnbuiltPageIsAnIoErrorAndLeavesNothing) {
-  Run r;
+  SmallRun r;
   ExportOptions o;
   o.web_dir = r.tmp.file("no-page");
   const std::string out = r.tmp.file("out");

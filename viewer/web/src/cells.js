@@ -115,6 +115,17 @@ export class Cells {
       this.perVerdict[flags[i] & VERDICT_MASK]++;
     }
 
+    // The box of the cells themselves (a grid is often larger than what it saw): the first view.
+    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+    for (let i = 0; i < 3 * n; i += 3)
+      for (let a = 0; a < 3; ++a) {
+        lo[a] = Math.min(lo[a], ijk[i + a]);
+        hi[a] = Math.max(hi[a], ijk[i + a] + 1);
+      }
+    this.bounds = n === 0 ? null : new THREE.Box3(
+      new THREE.Vector3(ox + lo[0] * s, oy + lo[1] * s, oz + lo[2] * s),
+      new THREE.Vector3(ox + hi[0] * s, oy + hi[1] * s, oz + hi[2] * s));
+
     // Cells by chunk; the file's order (occupied first) survives within each chunk.
     const cx = Math.ceil(nx / CHUNK), cy = Math.ceil(ny / CHUNK);
     const chunkOf = (i) => Math.floor(ijk[3 * i] / CHUNK) +

@@ -51,11 +51,16 @@ async function start() {
   const s = grid.cell_size;
   const lo = new THREE.Vector3(...grid.origin);
   const hi = lo.clone().add(new THREE.Vector3(grid.dims[0] * s, grid.dims[1] * s, grid.dims[2] * s));
-  const centre = lo.clone().lerp(hi, 0.5);
-  centre.z = scene.floor_z + 0.5;
-  const extent = Math.max(hi.x - lo.x, hi.y - lo.y);
+  // The first view frames the cells (else the stops, else the grid), seen from the south-west
+  // and above, far enough for their bounding sphere to fit the view.
+  const frame = cells && cells.bounds ? cells.bounds.clone() : new THREE.Box3(lo, hi);
+  if (!(cells && cells.bounds) && scene.stops.length)
+    frame.setFromPoints(scene.stops.map((st) => new THREE.Vector3(...st.position))).expandByScalar(1);
+  const sphere = frame.getBoundingSphere(new THREE.Sphere());
+  const centre = sphere.center.clone();
+  const homeDistance = sphere.radius / Math.sin(THREE.MathUtils.degToRad(camera.fov) / 2) * 0.9;
   const homeView = () => nav.setOrbit(centre, centre.clone().add(
-      new THREE.Vector3(-0.35 * extent, -0.75 * extent, 0.7 * extent)));
+      new THREE.Vector3(-0.3, -0.6, 0.75).normalize().multiplyScalar(homeDistance)));
   homeView();
   const eyeHeight = scene.camera_height_m ?? 1.5;
   const walk = (stopIndex) => {
@@ -80,7 +85,7 @@ async function start() {
   const topHeight = hi.z - scene.floor_z;
   const slider = $('cut');
   slider.max = topHeight.toFixed(2);
-  slider.step = s.toString();
+  slider.step = '0.01';  // [m]
   slider.value = slider.max;
   const status = () => {
     if (!cells) { $('status').textContent = `${scene.stops.length} stops, no grid`; return; }
@@ -190,9 +195,17 @@ async function start() {
     visibleCells: () => (cells ? cells.visibleCells() : 0),
     setMode,
     setBand,
+    cut: () => (cells ? { ...cells.cut } : null),
     setSlider: (h) => { slider.value = h; slider.dispatchEvent(new Event('input')); },
     setNavigation,
     selectStop,
+    selectedStop: () => stops.selected,
+    // Where stop i appears on the page [CSS px], for clicking it.
+    stopOnScreen: (i) => {
+      const p = stops.markers[i].position.clone().project(camera);
+      const r = renderer.domElement.getBoundingClientRect();
+      return { x: r.left + ((p.x + 1) / 2) * r.width, y: r.top + ((1 - p.y) / 2) * r.height };
+    },
     // The canvas as RGBA bytes (base64), drawn afresh.
     pixels: () => {
       draw();
@@ -215,9 +228,9 @@ async function start() {
       let frames = 0, busy = 0;
       const step = (now) => {
         const angle = ((now - start) / 1000) * 0.6;
-        const r = 0.8 * extent;
+        const r = 0.6 * homeDistance;
         camera.position.set(centre.x + r * Math.cos(angle), centre.y + r * Math.sin(angle),
-                            centre.z + 0.6 * extent);
+                            centre.z + 0.8 * homeDistance);
         camera.lookAt(centre);
         const t = performance.now();
         if (cells) cells.update(camera);
