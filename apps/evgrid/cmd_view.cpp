@@ -50,11 +50,10 @@ void run_view(ViewArgs a) {
   const viewer::RunFiles run = viewer::find_run_files(a.run);
   a.options.web_dir = a.web_dir;
   if (!a.export_dir.empty()) {
-    refuse_outputs_over_inputs({{"--export", a.export_dir}},
-                               {{"RUN dataset", run.dataset_dir},
-                                {"RUN grid", run.grid_path},
-                                {"RUN colours", run.colours_path},
-                                {"RUN scores", run.scores_path}});
+    refuse_outputs_over_inputs({{"--export", a.export_dir}}, {{"RUN dataset", run.dataset_dir},
+                                                              {"RUN grid", run.grid_path},
+                                                              {"RUN colours", run.colours_path},
+                                                              {"RUN scores", run.scores_path}});
     const auto summary = viewer::export_viewer(run, a.export_dir, a.options);
     std::printf("wrote %s/index.html: ", a.export_dir.c_str());
     print_summary(summary);

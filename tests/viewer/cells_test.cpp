@@ -100,8 +100,8 @@ TEST(ViewerCells, EncodesIndicesLittleEndianThenColoursThenFlags) {
   c.rgb = {{{10, 11, 12}}, {{20, 21, 22}}};
   c.flags = {0x83, 0x01};
   c.occupied = 1;
-  const std::vector<std::uint8_t> expected = {1, 0, 2, 1, 3, 0, 0x34, 0x12, 0, 0, 7, 0,
-                                              10, 11, 12, 20, 21, 22, 0x83, 0x01};
+  const std::vector<std::uint8_t> expected = {1, 0, 2,  1,  3,  0,  0x34, 0x12, 0,    0,
+                                              7, 0, 10, 11, 12, 20, 21,   22,   0x83, 0x01};
   EXPECT_EQ(encode_cells(c), expected);
 }
 

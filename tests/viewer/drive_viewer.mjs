@@ -178,11 +178,14 @@ async function measure(browser) {
     renderer: await browser.evaluate(`(() => { const gl = document.createElement('canvas').getContext('webgl2');
       const e = gl.getExtension('WEBGL_debug_renderer_info');
       return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER); })()`),
-    orbit: await browser.evaluate(`evgViewer.measureFps(${seconds})`),
+    orbit: await browser.evaluate(`evgViewer.measureFps(${seconds}, 'orbit')`),
+    walk: await browser.evaluate(`evgViewer.measureFps(${seconds}, 'walk')`),
   };
   await browser.evaluate("evgViewer.setMode('truth')");
   result.truthDrawnCells = await browser.evaluate('evgViewer.drawnCells()');
-  result.truthOrbit = await browser.evaluate(`evgViewer.measureFps(${seconds})`);
+  result.truthOrbit = await browser.evaluate(`evgViewer.measureFps(${seconds}, 'orbit')`);
+  await browser.evaluate("evgViewer.setDetail('full')");
+  result.fullDetailOrbit = await browser.evaluate(`evgViewer.measureFps(${seconds}, 'orbit')`);
   console.log(JSON.stringify(result, null, 1));
 }
 

@@ -136,7 +136,7 @@ TEST(ViewerExport, WritesSceneCellsScoresImagesAndThePage) {
   EXPECT_EQ(s.cells, 4u);
   EXPECT_EQ(s.stops, 2u);
   EXPECT_EQ(s.images.size(), 13u);  // 4 x 3 ground, 1 overhead
-  ASSERT_EQ(s.notes.size(), 2u);     // the overhead images outside the data set
+  ASSERT_EQ(s.notes.size(), 2u);    // the overhead images outside the data set
   EXPECT_NE(s.notes[0].find("../outside.png"), std::string::npos);
   EXPECT_NE(s.notes[1].find("/etc/passwd"), std::string::npos);
   EXPECT_TRUE(fs::exists(out + "/index.html"));

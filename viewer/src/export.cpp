@@ -89,8 +89,8 @@ json views_json(const io::Dataset& d, std::vector<std::string>& images, ExportSu
       mean += v->T_world_rig.translation();
       list.push_back(view_json(*v));
     }
-    stops.push_back({{"stop", stop}, {"position", vec3(mean / double(views.size()))},
-                     {"views", list}});
+    stops.push_back(
+        {{"stop", stop}, {"position", vec3(mean / double(views.size()))}, {"views", list}});
   }
   summary.stops = stops.size();
   return {{"stops", stops}, {"overhead", overhead}};
@@ -173,8 +173,10 @@ ExportSummary export_viewer(const RunFiles& run, const std::string& out_dir,
   if (!run.grid_path.empty()) {
     const DenseGrid<float> grid = io::read_grid_f32(run.grid_path);
     std::optional<io::SparseColours> colours;
-    if (!run.colours_path.empty()) colours = io::read_colours(run.colours_path);
-    else summary.notes.push_back("no colour file beside the grid: cells coloured by height");
+    if (!run.colours_path.empty())
+      colours = io::read_colours(run.colours_path);
+    else
+      summary.notes.push_back("no colour file beside the grid: cells coloured by height");
     std::optional<DenseGrid<std::uint8_t>> truth;
     if (!run.truth_path.empty()) {
       truth = io::read_grid_u8(run.truth_path);

@@ -218,31 +218,48 @@ async function start() {
         text += String.fromCharCode.apply(null, buffer.subarray(i, i + 0x8000));
       return { width: w, height: h, rgba: btoa(text) };
     },
-    // Frames per second while the camera orbits the map, drawing every animation frame; the
-    // mean time of a frame includes waiting for the GPU (reading a pixel back) so none hides.
-    measureFps: (seconds = 5) => new Promise((resolve) => {
+    // Frames per second while the camera moves, drawing every animation frame: 'orbit' circles
+    // the map from above, 'walk' goes along the rig's path at eye height. The mean time of a
+    // frame includes waiting for the GPU (reading a pixel back) so that none hides.
+    measureFps: (seconds = 5, how = 'orbit') => new Promise((resolve) => {
       api.measuring = true;
       const gl = renderer.getContext();
       const pixel = new Uint8Array(4);
+      const path = scene.stops.map((st) => new THREE.Vector3(st.position[0], st.position[1],
+                                                             scene.floor_z + eyeHeight));
+      const walking = how === 'walk' && path.length > 1;
       const start = performance.now();
-      let frames = 0, busy = 0;
+      let frames = 0, busy = 0, points = 0;
+      const place = (now) => {
+        const t = (now - start) / 1000;
+        if (!walking) {
+          const angle = t * 0.6, r = 0.6 * homeDistance;
+          camera.position.set(centre.x + r * Math.cos(angle), centre.y + r * Math.sin(angle),
+                              centre.z + 0.8 * homeDistance);
+          camera.lookAt(centre);
+          return;
+        }
+        // One path segment a second, looking along it.
+        const segment = Math.floor(t) % (path.length - 1), f = t - Math.floor(t);
+        const a = path[segment], b = path[segment + 1];
+        camera.position.copy(a).lerp(b, f);
+        camera.lookAt(b.clone().add(b.clone().sub(a)));
+      };
       const step = (now) => {
-        const angle = ((now - start) / 1000) * 0.6;
-        const r = 0.6 * homeDistance;
-        camera.position.set(centre.x + r * Math.cos(angle), centre.y + r * Math.sin(angle),
-                            centre.z + 0.8 * homeDistance);
-        camera.lookAt(centre);
+        place(now);
         const t = performance.now();
         if (cells) cells.update(camera);
         renderer.render(world, camera);
         gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
         busy += performance.now() - t;
+        if (cells) points += cells.drawnPoints().points;
         ++frames;
         if (now - start < seconds * 1000) { requestAnimationFrame(step); return; }
         api.measuring = false;
         homeView();
-        resolve({ frames, seconds: (now - start) / 1000, fps: frames / ((now - start) / 1000),
-                  meanFrameMs: busy / frames, lastFrame: cells ? cells.drawnPoints() : null });
+        resolve({ how: walking ? 'walk' : 'orbit', frames, seconds: (now - start) / 1000,
+                  fps: frames / ((now - start) / 1000), meanFrameMs: busy / frames,
+                  meanPoints: Math.round(points / frames) });
       };
       requestAnimationFrame(step);
     }),
