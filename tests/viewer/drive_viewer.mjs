@@ -186,6 +186,9 @@ async function measure(browser) {
   result.truthOrbit = await browser.evaluate(`evgViewer.measureFps(${seconds}, 'orbit')`);
   await browser.evaluate("evgViewer.setDetail('full')");
   result.fullDetailOrbit = await browser.evaluate(`evgViewer.measureFps(${seconds}, 'orbit')`);
+  // The same page drawing no cells: what the browser and machine allow at all, as a control.
+  await browser.evaluate('evgViewer.internals.cells.group.visible = false');
+  result.noCellsOrbit = await browser.evaluate(`evgViewer.measureFps(${seconds}, 'orbit')`);
   console.log(JSON.stringify(result, null, 1));
 }
 

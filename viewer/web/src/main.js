@@ -133,6 +133,7 @@ async function start() {
     $('nav-hint').textContent = mode === 'walk'
       ? 'drag: look, W A S D or arrows: move, shift: faster.'
       : 'drag: turn, right drag: pan, wheel: zoom. Click a stop for its images.';
+    stops.lowerTo(mode === 'walk' ? scene.floor_z : null);
     if (mode === 'walk') walk(Math.max(stops.selected, 0)); else homeView();
   };
   $('nav-orbit').addEventListener('click', () => setNavigation('orbit'));
@@ -202,7 +203,7 @@ async function start() {
     selectedStop: () => stops.selected,
     // Where stop i appears on the page [CSS px], for clicking it.
     stopOnScreen: (i) => {
-      const p = stops.markers[i].position.clone().project(camera);
+      const p = stops.markers[i].getWorldPosition(new THREE.Vector3()).project(camera);
       const r = renderer.domElement.getBoundingClientRect();
       return { x: r.left + ((p.x + 1) / 2) * r.width, y: r.top + ((1 - p.y) / 2) * r.height };
     },
@@ -219,8 +220,9 @@ async function start() {
       return { width: w, height: h, rgba: btoa(text) };
     },
     // Frames per second while the camera moves, drawing every animation frame: 'orbit' circles
-    // the map from above, 'walk' goes along the rig's path at eye height. The mean time of a
-    // frame includes waiting for the GPU (reading a pixel back) so that none hides.
+    // the map from above, 'walk' goes along the rig's path at eye height. The browser holds
+    // back animation frames while its GPU side is busy, so frames per second include the
+    // drawing; meanScriptMs is the page's own work per frame (choosing chunks, issuing draws).
     measureFps: (seconds = 5, how = 'orbit') => new Promise((resolve) => {
       api.measuring = true;
       const gl = renderer.getContext();
@@ -250,15 +252,16 @@ async function start() {
         const t = performance.now();
         if (cells) cells.update(camera);
         renderer.render(world, camera);
-        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
         busy += performance.now() - t;
         if (cells) points += cells.drawnPoints().points;
         ++frames;
         if (now - start < seconds * 1000) { requestAnimationFrame(step); return; }
+        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);  // the last frame drawn
+        const end = performance.now();
         api.measuring = false;
         homeView();
-        resolve({ how: walking ? 'walk' : 'orbit', frames, seconds: (now - start) / 1000,
-                  fps: frames / ((now - start) / 1000), meanFrameMs: busy / frames,
+        resolve({ how: walking ? 'walk' : 'orbit', frames, seconds: (end - start) / 1000,
+                  fps: frames / ((end - start) / 1000), meanScriptMs: busy / frames,
                   meanPoints: Math.round(points / frames) });
       };
       requestAnimationFrame(step);

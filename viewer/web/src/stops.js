@@ -34,6 +34,14 @@ export class Stops {
                                             new THREE.LineBasicMaterial({ color: 0xffd0f0 })));
     this.raycaster = new THREE.Raycaster();
     this.selected = -1;
+    this.meanZ = path.length ? path.reduce((sum, p) => sum + p.z, 0) / path.length : 0;
+  }
+
+  // Walking at the rig's height, markers there would stand in the way: they move down to the
+  // floor (floorZ + 5 cm); with null they return to the rig's height.
+  lowerTo(floorZ) {
+    this.group.position.z = floorZ === null ? 0 : floorZ + 0.05 - this.meanZ;
+    this.group.updateMatrixWorld(true);
   }
 
   // The stop under the pointer (normalised device coordinates), or -1.
