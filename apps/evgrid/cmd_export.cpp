@@ -10,6 +10,7 @@
 #include "evg/io/grid_io.hpp"
 #include "output_guard.hpp"
 #include "terminal.hpp"
+#include "threshold_options.hpp"
 
 namespace evg::app {
 namespace {
@@ -58,12 +59,7 @@ const RegisterCommand kExport{
        sub.add_option("--bt", a->bt, "OctoMap binary tree (.bt)");
        sub.add_option("--plan", a->plan, "plan-view PNG");
        sub.add_option("--colours", a->colours, "colour file (default: GRID's .colour.evc)");
-       sub.add_option("--occupied-threshold", a->options.thresholds.occupied,
-                      "log-odds above this: occupied")
-           ->default_val(0.5);
-       sub.add_option("--empty-threshold", a->options.thresholds.empty,
-                      "log-odds below this: empty")
-           ->default_val(-0.5);
+       add_threshold_options(sub, a->options.thresholds);
        sub.add_option("--floor-z", a->options.floor_z, "height colours start here [m]")
            ->default_val(0.0);
        sub.add_flag("--no-free", a->no_free, "leave empty cells out of the .bt file");

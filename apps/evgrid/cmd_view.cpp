@@ -11,6 +11,7 @@
 #include "evg/viewer/viewer.hpp"
 #include "output_guard.hpp"
 #include "static_server.hpp"
+#include "threshold_options.hpp"
 
 namespace fs = std::filesystem;
 
@@ -82,12 +83,7 @@ const RegisterCommand kView{
        sub.add_option("--export", a->export_dir,
                       "write the page and its data here instead of serving them");
        sub.add_option("--web", a->web_dir, "the bundled page (default: the build's)");
-       sub.add_option("--occupied-threshold", a->options.thresholds.occupied,
-                      "log-odds above this: occupied")
-           ->default_val(0.5);
-       sub.add_option("--empty-threshold", a->options.thresholds.empty,
-                      "log-odds below this: empty")
-           ->default_val(-0.5);
+       add_threshold_options(sub, a->options.thresholds);
        sub.callback([a] { run_view(*a); });
      }}};
 
