@@ -174,21 +174,31 @@ async function measure(browser) {
     loadMs: await browser.evaluate('evgViewer.loadMs'),
     loadWallMs: Date.now() - t0,
     timings: await browser.evaluate('evgViewer.timings'),
-    drawnCells: await browser.evaluate('evgViewer.drawnCells()'),
+    cells: await browser.evaluate('evgViewer.drawnCells()'),
+    chunks: await browser.evaluate('evgViewer.chunks'),
     renderer: await browser.evaluate(`(() => { const gl = document.createElement('canvas').getContext('webgl2');
       const e = gl.getExtension('WEBGL_debug_renderer_info');
       return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER); })()`),
-    orbit: await browser.evaluate(`evgViewer.measureFps(${seconds}, 'orbit')`),
-    walk: await browser.evaluate(`evgViewer.measureFps(${seconds}, 'walk')`),
   };
-  await browser.evaluate("evgViewer.setMode('truth')");
-  result.truthDrawnCells = await browser.evaluate('evgViewer.drawnCells()');
-  result.truthOrbit = await browser.evaluate(`evgViewer.measureFps(${seconds}, 'orbit')`);
-  await browser.evaluate("evgViewer.setDetail('full')");
-  result.fullDetailOrbit = await browser.evaluate(`evgViewer.measureFps(${seconds}, 'orbit')`);
+  // Each run prints as it ends (a slow machine shows what it has).
+  const run = async (name, setup, how) => {
+    if (setup) await browser.evaluate(setup);
+    // A frame that never ends (the software GL starved of CPU) is reported, not waited for.
+    const limit = new Promise((resolve) => setTimeout(() => resolve({ timedOut: true }),
+                                                      seconds * 1000 + 60000));
+    result[name] = await Promise.race(
+      [browser.evaluate(`evgViewer.measureFps(${seconds}, '${how}')`), limit]);
+    if (result[name].timedOut) throw new Error(`${name}: no frame for a minute`);
+    console.error(`${name}: ${JSON.stringify(result[name])}`);
+  };
+  await run('orbit', null, 'orbit');
+  await run('walk', null, 'walk');
+  await run('truthOrbit', "evgViewer.setMode('truth')", 'orbit');
+  result.truthCells = await browser.evaluate('evgViewer.drawnCells()');
+  await run('truthWalk', null, 'walk');
+  await run('fullDetailOrbit', "evgViewer.setMode('colour'); evgViewer.setDetail('full')", 'orbit');
   // The same page drawing no cells: what the browser and machine allow at all, as a control.
-  await browser.evaluate('evgViewer.internals.cells.group.visible = false');
-  result.noCellsOrbit = await browser.evaluate(`evgViewer.measureFps(${seconds}, 'orbit')`);
+  await run('noCellsOrbit', 'evgViewer.internals.cells.group.visible = false', 'orbit');
   console.log(JSON.stringify(result, null, 1));
 }
 

@@ -2,18 +2,20 @@
 // read as surfaces), coloured by the grid's projected colour, by height, or by truth verdict.
 //
 // Speed on 500,000+ cells: a software WebGL (headless Chromium's SwiftShader) pays about a
-// microsecond per point, so the cells are split into chunks of 64^3 cells, each with three
+// microsecond per point, so the cells are split into chunks of 32^3 cells, each with three
 // levels of detail (cells, 2^3 and 4^3 blocks); every frame draws only the chunks in view, each
-// at the coarsest level whose blocks still cover about DETAIL_PX pixels. The height cut
+// at the coarsest level whose blocks still cover about DETAIL_PX pixels, coarser still when a
+// frame would exceed POINT_BUDGET points. The height cut
 // happens in the vertex shader, so the switch and the slider re-upload nothing.
 import * as THREE from 'three';
 
 const FLAG_OCCUPIED = 0x80;
 const FLAG_COLOURED = 0x40;
 const VERDICT_MASK = 0x07;
-const CHUNK = 64;       // cells per chunk edge
+const CHUNK = 32;       // cells per chunk edge
 const LEVELS = 3;       // blocks of 1, 2, 4 cells per edge
 const DETAIL_PX = 5.0;  // a level is fine enough while its blocks cover at most this many pixels
+const POINT_BUDGET = 60000;  // points a frame, above which the levels coarsen
 
 const vertexShader = /* glsl */ `
 attribute vec4 rgbFlags;  // 0..255 each: colour, then the flag byte
@@ -231,31 +233,43 @@ export class Cells {
     this.uniforms.cutMax.value = Number.isFinite(max) ? max : 1e9;
   }
 
-  // Chooses what to draw from this camera: chunks in view, each at its level. Call per frame.
+  // Chooses what to draw from this camera: chunks in view, each at the coarsest level whose
+  // blocks still cover at most DETAIL_PX pixels; when that comes to more than POINT_BUDGET
+  // points, the pixel bound grows until it fits (or the coarsest level is reached).
   update(camera) {
     camera.updateMatrixWorld();
     this.frustum.setFromProjectionMatrix(
       new THREE.Matrix4().multiplyMatrices(camera.projectionMatrix, camera.matrixWorldInverse));
     const s = this.grid.cell_size;
     const scale = this.uniforms.pointScale.value;
-    const drawn = { points: 0, chunks: 0, levels: [0, 0, 0] };
+    const inView = [];
     for (const chunk of this.chunks) {
-      const inView = this.frustum.intersectsSphere(chunk.sphere);
-      const distance = Math.max(camera.position.distanceTo(chunk.sphere.center) - chunk.sphere.radius,
-                                1e-3);
-      const cellPx = (s * scale) / distance;
+      for (const object of chunk.objects) object.visible = false;
+      if (!this.frustum.intersectsSphere(chunk.sphere)) continue;
+      const distance = Math.max(
+        camera.position.distanceTo(chunk.sphere.center) - chunk.sphere.radius, 1e-3);
+      inView.push({ chunk, cellPx: (s * scale) / distance });
+    }
+    const levelFor = (cellPx, boundPx) => {
       let level = 0;
-      if (this.detail === 'auto')
-        while (level + 1 < LEVELS && cellPx * (1 << (level + 1)) <= DETAIL_PX) ++level;
-      chunk.objects.forEach((object, l) => {
-        object.visible = inView && l === level;
-        if (!object.visible) return;
-        const [start, count] = chunk.ranges[l][this.mode];
-        object.geometry.setDrawRange(start, count);
-        drawn.points += count;
-        drawn.levels[l] += count;
-      });
-      if (inView) ++drawn.chunks;
+      while (level + 1 < LEVELS && cellPx * (1 << (level + 1)) <= boundPx) ++level;
+      return level;
+    };
+    const pointsAt = (boundPx) => inView.reduce((sum, { chunk, cellPx }) =>
+      sum + chunk.ranges[levelFor(cellPx, boundPx)][this.mode][1], 0);
+    let boundPx = DETAIL_PX;
+    if (this.detail === 'full') boundPx = 0;
+    else
+      for (let tries = 0; tries < 8 && pointsAt(boundPx) > POINT_BUDGET; ++tries) boundPx *= 1.5;
+    const drawn = { points: 0, chunks: inView.length, levels: [0, 0, 0] };
+    for (const { chunk, cellPx } of inView) {
+      const level = levelFor(cellPx, boundPx);
+      const object = chunk.objects[level];
+      const [start, count] = chunk.ranges[level][this.mode];
+      object.visible = true;
+      object.geometry.setDrawRange(start, count);
+      drawn.points += count;
+      drawn.levels[level] += count;
     }
     this.drawn = drawn;
   }

@@ -116,6 +116,7 @@ async function start() {
     cells.setMode(mode);
     document.querySelector(`input[name=mode][value=${mode}]`).checked = true;
     $('key').hidden = mode !== 'truth';
+    $('colour-hint').hidden = mode === 'truth';
     status();
     requestRender();
   };
