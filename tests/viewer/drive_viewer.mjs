@@ -141,13 +141,23 @@ async function check(browser) {
 
   const stops = await browser.evaluate('evgViewer.stops');
   expect(stops === want.stops && stops > 0, `the page marks the run's ${want.stops} stops (page: ${stops})`);
-  // Click stop 0 where it is drawn (picking by ray), then wait for its images to load.
-  const at = await browser.evaluate('evgViewer.stopOnScreen(0)');
+  // Click a stop where it is drawn (picking by ray; the first one no panel covers), then wait
+  // for its images to load.
+  const target = await browser.evaluate(`(() => {
+    for (let i = 0; i < evgViewer.stops; ++i) {
+      const p = evgViewer.stopOnScreen(i);
+      const hit = document.elementFromPoint(p.x, p.y);
+      if (hit && hit.tagName === 'CANVAS') return { i, x: p.x, y: p.y };
+    }
+    return null;
+  })()`);
+  expect(target !== null, 'some stop is drawn where no panel covers it');
+  const at = target || { i: 0, x: 0, y: 0 };
   for (const type of ['mouseMoved', 'mousePressed', 'mouseReleased'])
     await browser.send('Input.dispatchMouseEvent',
                        { type, x: at.x, y: at.y, button: 'left', buttons: type === 'mousePressed' ? 1 : 0, clickCount: 1 });
   const selected = await browser.evaluate('evgViewer.selectedStop()');
-  expect(selected === 0, `clicking stop 0 on the page selects it (selected: ${selected})`);
+  expect(selected === at.i, `clicking stop ${at.i} at (${Math.round(at.x)}, ${Math.round(at.y)}) selects it (selected: ${selected})`);
   const images = await browser.evaluate(`(async () => {
     const imgs = [...document.querySelectorAll('#stop-images img')];
     await Promise.all(imgs.map((i) => i.decode().catch(() => null)));
