@@ -23,6 +23,9 @@ function(evg_tests_per_file prefix)
   set(EVG_TESTS_ADDED ${added} PARENT_SCOPE)
 endfunction()
 
+# Script tests (the architecture check, tests/apps' trials) run with this interpreter.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
 # Analytic scenes and helpers shared by the test suites.
 add_subdirectory(support)
 foreach(dir core sim mapper metrics training apps)
@@ -31,7 +34,6 @@ endforeach()
 
 # The dependency rule of docs/architecture.md, checked against what CMake links and what each
 # library's sources include; the self-test plants violations and expects each one found.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Architecture.DependenciesFollowTheTable
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-architecture
                  --deps ${PROJECT_BINARY_DIR}/evg_dependencies.tsv --root ${PROJECT_SOURCE_DIR})

@@ -21,6 +21,7 @@
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
+#include "evg/io/staged_output.hpp"
 #include "terminal.hpp"
 
 namespace fs = std::filesystem;
@@ -108,18 +109,6 @@ std::vector<Job> read_manifest(const std::string& path) {
   return jobs;
 }
 
-/// Removes OUT.partial and OUT.partial-<pid> left by a killed run of this job.
-void remove_stale_staging(const fs::path& out) {
-  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  std::error_code ec;
-  if (!fs::exists(parent, ec)) return;
-  const std::string stem = out.filename().string() + ".partial";
-  for (const auto& e : fs::directory_iterator(parent, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name == stem || name.rfind(stem + "-", 0) == 0) fs::remove_all(e.path(), ec);
-  }
-}
-
 pid_t start_job(const Job& j, const fs::path& dir, const fs::path& log, int threads) {
   std::vector<std::string> args = j.args;
   if (args[0] == "simulate") {
@@ -164,6 +153,8 @@ const char* name(JobState s) {
 }
 
 void run_batch(const BatchArgs& a) {
+  // The job markers are the state a resumed batch reads: written at once, not at the end.
+  const io::ImmediateWrites markers_now;
   std::vector<Job> jobs = read_manifest(a.manifest);
   const fs::path dir = fs::absolute(a.manifest).parent_path();
   const fs::path state = a.state.empty() ? fs::path(a.manifest + ".state") : fs::path(a.state);
@@ -212,7 +203,7 @@ void run_batch(const BatchArgs& a) {
         continue;
       }
       if (!ready) continue;
-      remove_stale_staging(out_of(j));
+      io::clean_stale_staging(out_of(j).string());
       fs::remove(marker(j), ec);
       j.started = std::chrono::steady_clock::now();
       j.pid = start_job(j, dir, state / (j.id + ".log"), threads);

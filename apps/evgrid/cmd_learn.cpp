@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "calibration_option.hpp"
@@ -11,6 +12,7 @@
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
 #include "evg/io/ranges_io.hpp"
+#include "evg/io/staged_output.hpp"
 #include "evg/learn/learn.hpp"
 #include "evg/stereo/stereo.hpp"
 #include "output_guard.hpp"
@@ -132,6 +134,9 @@ void run_learn(const LearnArgs& a) {
   mapper::LearnData data;
   data.spec = ds.grid;
   data.rig = ds.rig;
+  // The ranges cache and the checkpoint are the state --resume continues from: written at
+  // once, kept when the run is killed; the model and the curve are published together.
+  std::optional<io::ImmediateWrites> state_writes(std::in_place);
   data.ranges = !a.stereo_ranges.empty() ? ranges_from_stereo_file(ds, views, a.stereo_ranges)
                                          : learning_ranges(ds, views, ranges_cache, a.resume);
   mapper::ColourSourceSelection sel;
@@ -147,6 +152,7 @@ void run_learn(const LearnArgs& a) {
   };
   const mapper::LearnResult r =
       mapper::learn_sensor_model(data, start, options, checkpoint, a.resume, observer);
+  state_writes.reset();
   mapper::save_sensor_model(a.out, r.best);
   io::write_png(curve, mapper::plot_learning_curve(r.history));
   const mapper::Criterion& first = r.history.front().criterion;

@@ -1,7 +1,6 @@
 // evgrid render: panoramas, runthroughs and the plan view of a grid, coloured from a data set's
 // plain images (or from the grid's colour companion file).
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include "calibration_option.hpp"
@@ -10,6 +9,7 @@
 #include "evg/core/error.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/io/image_io.hpp"
+#include "evg/io/staged_output.hpp"
 #include "evg/map/map_builder.hpp"
 #include "evg/views/panorama.hpp"
 #include "evg/views/plan_view.hpp"
@@ -84,6 +84,15 @@ void run_render(const RenderArgs& a) {
                                        {"--dataset", a.dataset_dir},
                                        {"--calibration", a.calibration},
                                        {"--colours", a.colours_path}});
+  // The runthrough's frames are counted (and refused beyond the limit) before any work.
+  std::vector<std::vector<mapper::Standpoint>> runthroughs;
+  if (!a.runthrough_dir.empty()) {
+    if (a.dataset_dir.empty())
+      throw InputError("", 0, "--runthrough", "needs --dataset for the traverse");
+    const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration);
+    for (const std::string& name : a.heights)
+      runthroughs.push_back(mapper::traverse_standpoints(ds, height_of(name, {}), a.between));
+  }
   const DenseGrid<float> grid = io::read_grid_f32(a.grid_path);
   const io::SparseColours colours = colours_for(a, grid);
   const mapper::ColouredGrid coloured(grid, colours, a.threshold);
@@ -91,7 +100,7 @@ void run_render(const RenderArgs& a) {
   po.width = a.width;
   po.height = a.height;
   po.validate();
-  if (!a.panoramas.empty()) std::filesystem::create_directories(a.out_dir);
+  if (!a.panoramas.empty()) io::make_output_directories(a.out_dir);
   for (std::size_t i = 0; i < a.panoramas.size(); ++i) {
     const mapper::Standpoint at = mapper::parse_standpoint(a.panoramas[i], "--panorama");
     const std::string out = panorama_path(a, i);
@@ -99,14 +108,11 @@ void run_render(const RenderArgs& a) {
     std::printf("wrote %s (%s)\n", out.c_str(), a.panoramas[i].c_str());
   }
   if (!a.runthrough_dir.empty()) {
-    if (a.dataset_dir.empty())
-      throw InputError("", 0, "--runthrough", "needs --dataset for the traverse");
-    const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration);
-    std::filesystem::create_directories(a.runthrough_dir);
-    for (const std::string& name : a.heights) {
-      const auto sp = mapper::traverse_standpoints(ds, height_of(name, {}), a.between);
-      const auto r = mapper::write_runthrough(coloured, sp, po, a.runthrough_dir + "/" + name,
-                                              a.fps, progress_printer());
+    io::make_output_directories(a.runthrough_dir);
+    for (std::size_t h = 0; h < a.heights.size(); ++h) {
+      const std::string& name = a.heights[h];
+      const auto r = mapper::write_runthrough(
+          coloured, runthroughs[h], po, a.runthrough_dir + "/" + name, a.fps, progress_printer());
       std::printf("wrote %zu frames and %s\n", r.frames.size(), r.gif.c_str());
     }
   }

@@ -18,6 +18,7 @@
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/grid_io.hpp"
+#include "evg/io/staged_output.hpp"
 #include "evg/map/map_builder.hpp"
 #include "evg/register/register.hpp"
 #include "registration_report.hpp"
@@ -225,6 +226,8 @@ void write_json(const std::string& path, const nlohmann::json& j) {
   });
 }
 
+struct PlotFailed {};
+
 void plot(const std::string& json, const std::string& png) {
   const std::string script = EVG_PLOT_REGISTRATION;
   if (!std::filesystem::exists(script)) {
@@ -234,11 +237,18 @@ void plot(const std::string& json, const std::string& png) {
   // Debian's python3 (where python3-matplotlib installs) before whatever python3 is first.
   const std::string python =
       std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = python + " '" + script + "' '" + json + "' '" + png + "'";
-  if (std::system(cmd.c_str()) != 0)
-    std::printf("no plot: %s failed (python3 with matplotlib needed)\n", script.c_str());
-  else
+  // The JSON is still staged (the command's outputs are published together at the end).
+  const io::OutputTransaction* outputs = io::OutputTransaction::current();
+  const std::string staged_json = outputs ? outputs->readable_path(json) : json;
+  try {
+    io::write_atomically(png, [&](const std::string& tmp) {
+      const std::string cmd = python + " '" + script + "' '" + staged_json + "' '" + tmp + "'";
+      if (std::system(cmd.c_str()) != 0) throw PlotFailed{};
+    });
     std::printf("wrote %s\n", png.c_str());
+  } catch (const PlotFailed&) {
+    std::printf("no plot: %s failed (python3 with matplotlib needed)\n", script.c_str());
+  }
 }
 
 void run_stress(const StressArgs& a) {
@@ -296,7 +306,7 @@ void run_stress(const StressArgs& a) {
         mapper::build_map_from_ranges(dataset.grid, dataset.rig, others, model, options);
     info.map_seconds = seconds_since(start);
     if (a.keep_maps) {
-      std::filesystem::create_directories(a.out);
+      io::make_output_directories(a.out);
       io::write_grid(a.out + "/stop" + std::to_string(s) + ".evg", partial);
       io::write_grid(a.out + "/stop" + std::to_string(s) + "-others.evg", working);
     }
@@ -399,7 +409,7 @@ void run_stress(const StressArgs& a) {
   j["seconds_per_registration"] = {{"p50", percentile(secs, 0.5)},
                                    {"p90", percentile(secs, 0.9)},
                                    {"max", percentile(secs, 1.0)}};
-  std::filesystem::create_directories(a.out);
+  io::make_output_directories(a.out);
   const std::string json_path = a.out + "/registration.json";
   write_json(json_path, j);
   print_table(rows);

@@ -2,9 +2,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <new>
 
 #include "command.hpp"
 #include "evg/core/error.hpp"
+#include "evg/io/staged_output.hpp"
 #include "terminal.hpp"
 
 int main(int argc, char** argv) {
@@ -24,7 +26,16 @@ int main(int argc, char** argv) {
   }
   const auto start = std::chrono::steady_clock::now();
   try {
-    app.parse(argc, argv);
+    // Every output of the command is staged and published together after it returns; an
+    // error (or a kill) before that leaves the old outputs untouched and nothing new.
+    evg::io::OutputTransaction outputs;
+    try {
+      app.parse(argc, argv);
+    } catch (const evg::app::ExitStatus&) {
+      outputs.commit();  // finished, with a verdict (score's regression, batch's failed jobs)
+      throw;
+    }
+    outputs.commit();
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     // Every user error exits 2 (README), command-line mistakes too.
@@ -34,6 +45,12 @@ int main(int argc, char** argv) {
     return s.code;
   } catch (const evg::Error& e) {
     std::fprintf(stderr, "evgrid: error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // Work too large for this machine is the user's to change, like bad input (README).
+    std::fprintf(stderr,
+                 "evgrid: error: out of memory: the work needs more memory than this machine "
+                 "has (a smaller grid, fewer views or --quick needs less); nothing was written\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "evgrid: internal error: %s\n", e.what());

@@ -2,6 +2,7 @@
 # OpenImageIO and JSON stay private.
 evg_module(io
   SOURCES src/image_io.cpp src/grid_io.cpp src/dataset_io.cpp src/json_geometry.cpp
-          src/atomic_file.cpp src/calibration_io.cpp src/ranges_io.cpp
+          src/atomic_file.cpp src/staged_output.cpp src/calibration_io.cpp
+          src/ranges_io.cpp src/read_limits.cpp
   PUBLIC evg::core
   PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)

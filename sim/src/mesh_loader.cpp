@@ -2,6 +2,7 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <cmath>
 #include <filesystem>
 
 #include "evg/core/error.hpp"
@@ -66,16 +67,35 @@ Mesh convert_mesh(const aiMesh& source, const ModelPlacement& placement) {
   return mesh;
 }
 
+/// A NaN or infinite vertex is refused naming the file, the mesh and the vertex. Checked on the
+/// file as read: joining identical vertices would silently merge a NaN one into another.
+void check_finite_vertices(const aiScene& scene, const std::string& path) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene.mMeshes[m];
+    for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
+      const aiVector3D& v = mesh.mVertices[i];
+      if (std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) continue;
+      throw InputError(path, 0,
+                       "mesh '" + std::string(mesh.mName.C_Str()) + "' vertex " + std::to_string(i),
+                       "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " +
+                           std::to_string(v.z) + ") is not finite");
+    }
+  }
+}
+
 }  // namespace
 
 LoadedModel load_model(const std::string& path, const ModelPlacement& placement) {
   if (!fs::exists(path)) throw IoError(path, "model file not found");
   if (!(placement.scale > 0.0)) throw InputError("", 0, "scale", "must be positive");
   Assimp::Importer importer;
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                  aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  const aiScene* scene = importer.ReadFile(path, 0);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0)
+    throw IoError(path, std::string("cannot read model: ") + importer.GetErrorString());
+  check_finite_vertices(*scene, path);
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_PreTransformVertices | aiProcess_SortByPType);
+  if (scene == nullptr)
     throw IoError(path, std::string("cannot read model: ") + importer.GetErrorString());
   LoadedModel model;
   std::vector<std::string> texture_paths;

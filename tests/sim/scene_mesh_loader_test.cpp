@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
@@ -164,4 +165,38 @@ TEST_F(MeshLoader, SolidTrueOnAnOpenMeshIsAnError) {
 }
 
 }  // namespace
+/// The tetrahedron as binary PLY with vertex 2's y replaced by `bad` (issue 16: NaN vertices in
+/// a model were accepted silently).
+std::string tetra_binary_ply(float bad) {
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 4\n"
+      "property list uchar int vertex_indices\nend_header\n";
+  const float v[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, bad, 0}, {0, 0, 1}};
+  s.append(reinterpret_cast<const char*>(v), sizeof v);
+  const int f[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  for (const auto& face : f) {
+    s.push_back(char(3));
+    s.append(reinterpret_cast<const char*>(face), sizeof face);
+  }
+  return s;
+}
+
+TEST_F(MeshLoader, NanOrInfiniteVertexIsRefusedNamingFileAndVertex) {
+  for (const float bad :
+       {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
+    std::ofstream(dir_.file("bad.ply"), std::ios::binary) << tetra_binary_ply(bad);
+    try {
+      (void)load_model(dir_.file("bad.ply"), {});
+      ADD_FAILURE() << "accepted a vertex of " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), dir_.file("bad.ply"));
+      EXPECT_NE(e.key().find("vertex"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+    }
+  }
+  std::ofstream(dir_.file("good.ply"), std::ios::binary) << tetra_binary_ply(1.0f);
+  EXPECT_EQ(load_model(dir_.file("good.ply"), {}).meshes.size(), 1u);
+}
+
 }  // namespace evg::sim

@@ -1,6 +1,4 @@
 // evgrid export-training: the data set and its truth in the formats training loaders read.
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <sstream>
 
 #include "evg/core/error.hpp"
+#include "evg/io/atomic_file.hpp"
 #include "evg/io/dataset.hpp"
 #include "evg/io/image_io.hpp"
 #include "evg/training/training.hpp"
@@ -34,45 +33,6 @@ fs::path absolute_clean(const std::string& p) {
   while (s.size() > 1 && s.back() == '/') s.pop_back();
   return fs::weakly_canonical(fs::absolute(s));
 }
-
-/// The output directory, built under DIR.partial-<pid> and renamed into place by commit().
-class Staging {
- public:
-  explicit Staging(const fs::path& final_dir)
-      : final_(final_dir), staging_(final_dir.string() + ".partial-" + std::to_string(::getpid())) {
-    std::error_code ec;
-    fs::remove_all(staging_, ec);
-    fs::create_directories(staging_, ec);
-    if (ec) throw IoError(staging_.string(), "cannot create directory: " + ec.message());
-  }
-  ~Staging() {
-    if (committed_) return;
-    std::error_code ec;
-    fs::remove_all(staging_, ec);
-  }
-  Staging(const Staging&) = delete;
-  Staging& operator=(const Staging&) = delete;
-  const fs::path& path() const { return staging_; }
-  void commit() {
-    std::error_code ec;
-    const fs::path old = final_.string() + ".old-" + std::to_string(::getpid());
-    fs::remove_all(old, ec);
-    if (fs::exists(final_)) {
-      fs::rename(final_, old, ec);
-      if (ec)
-        throw IoError(final_.string(), "cannot move the previous output aside: " + ec.message());
-    }
-    fs::rename(staging_, final_, ec);
-    if (ec)
-      throw IoError(final_.string(), "cannot move the finished output into place: " + ec.message());
-    fs::remove_all(old, ec);
-    committed_ = true;
-  }
-
- private:
-  fs::path final_, staging_;
-  bool committed_ = false;
-};
 
 void make_dir(const fs::path& p) {
   std::error_code ec;
@@ -233,7 +193,7 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
     }
   }
 
-  Staging staging(out_path);
+  io::StagingDir staging(out_path.string());
   const fs::path root = staging.path();
   TrainingExportResult result;
   result.out_dir = out_path.string();
@@ -309,10 +269,13 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
     std::vector<RawCameraImages> raw(rig.size());
     for (std::size_t c = 0; c < rig.size(); ++c) {
       const std::string& name = rig.cameras[c].name;
-      raw[c].plain = io::read_image_u8(ds.path(view.plain.at(c)));
+      const CameraModel& m = rig.cameras[c].model;
+      raw[c].plain =
+          io::read_camera_image(ds.path(view.plain.at(c)), view.id, name, m.width, m.height);
       copy(ds.path(view.plain.at(c)), vdir / (name + ".png"));
       if (textured) {
-        raw[c].textured = io::read_image_u8(ds.path(view.textured.at(c)));
+        raw[c].textured =
+            io::read_camera_image(ds.path(view.textured.at(c)), view.id, name, m.width, m.height);
         copy(ds.path(view.textured.at(c)), vdir / (name + "_textured.png"));
         result.files += 1;
       }

@@ -2,32 +2,53 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 #include "evg/core/error.hpp"
+#include "evg/io/staged_output.hpp"
 
 namespace fs = std::filesystem;
 
 namespace evg::io {
+namespace {
 
-std::string temp_path_for(const std::string& path) {
-  const fs::path p(path);
-  const std::string stem = p.filename().string();
-  return (p.parent_path() /
-          ("." + stem + ".tmp" + std::to_string(::getpid()) + p.extension().string()))
-      .string();
+/// The real reason a file cannot be created in `path`'s folder (missing, not a folder,
+/// read-only), instead of a stream's bare failure later.
+void check_folder_writable(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  const std::string folder = parent.empty() ? "." : parent.string();
+  std::error_code ec;
+  const fs::file_status st = fs::status(folder, ec);
+  if (!fs::exists(st))
+    throw IoError(path, "cannot write: the folder '" + folder + "' does not exist");
+  if (!fs::is_directory(st)) throw IoError(path, "cannot write: '" + folder + "' is not a folder");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw IoError(path, "cannot write in the folder '" + folder + "': " + std::strerror(errno));
 }
+
+}  // namespace
 
 void write_atomically(const std::string& path,
                       const std::function<void(const std::string&)>& write) {
-  const std::string tmp = temp_path_for(path);
+  check_folder_writable(path);
+  const bool in_staging_folder = staged_detail::inside_zone(path);
+  if (!in_staging_folder) clean_stale_staging(path);
+  const std::string tmp = staging_name(path, true);
   try {
     write(tmp);
-    fs::rename(tmp, path);
+    OutputTransaction* tx = OutputTransaction::current();
+    if (tx && !in_staging_folder && !ImmediateWrites::active()) {
+      tx->adopt(tmp, path);
+    } else if (::rename(tmp.c_str(), path.c_str()) != 0) {
+      throw IoError(
+          path, std::string("cannot move the finished file into place: ") + std::strerror(errno));
+    }
   } catch (const fs::filesystem_error& e) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    throw IoError(path, std::string("cannot write: ") + e.what());
+    throw IoError(path, std::string("cannot write: ") + e.code().message());
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
@@ -37,30 +58,42 @@ void write_atomically(const std::string& path,
 
 StagingDir::StagingDir(std::string final_dir) : final_(std::move(final_dir)) {
   while (final_.size() > 1 && final_.back() == '/') final_.pop_back();
-  staging_ = final_ + ".partial";
+  const fs::path parent = fs::path(final_).parent_path();
+  if (!parent.empty()) make_output_directories(parent.string());
+  if (!staged_detail::inside_zone(final_)) clean_stale_staging(final_);
+  staging_ = staging_name(final_, false);
   std::error_code ec;
-  fs::remove_all(staging_, ec);
-  fs::create_directories(staging_, ec);
-  if (ec) throw IoError(staging_, "cannot create directory: " + ec.message());
+  if (!fs::create_directory(staging_, ec) || ec)
+    throw IoError(staging_, "cannot create the staging folder: " +
+                                (ec ? ec.message() : std::string("it exists")));
+  staged_detail::add_zone(staging_);
 }
 
 StagingDir::~StagingDir() {
   if (committed_) return;
+  staged_detail::remove_zone(staging_);
   std::error_code ec;
   fs::remove_all(staging_, ec);
 }
 
 void StagingDir::commit() {
-  std::error_code ec;
-  const std::string old = final_ + ".old";
-  fs::remove_all(old, ec);
-  if (fs::exists(final_)) {
-    fs::rename(final_, old, ec);
-    if (ec) throw IoError(final_, "cannot move the previous output aside: " + ec.message());
+  staged_detail::remove_zone(staging_);
+  OutputTransaction* tx = OutputTransaction::current();
+  if (tx && !staged_detail::inside_zone(final_) && !ImmediateWrites::active()) {
+    tx->adopt(staging_, final_);
+    committed_ = true;
+    return;
   }
-  fs::rename(staging_, final_, ec);
-  if (ec) throw IoError(final_, "cannot move the finished output into place: " + ec.message());
-  fs::remove_all(old, ec);
+  std::string aside;
+  try {
+    const Publish how = publish(staging_, final_, &aside);
+    std::error_code ec;
+    if (how == Publish::kExchanged) fs::remove_all(staging_, ec);  // now the old version
+    if (how == Publish::kMovedAside) fs::remove_all(aside, ec);
+  } catch (...) {
+    staged_detail::add_zone(staging_);  // the destructor removes it again
+    throw;
+  }
   committed_ = true;
 }
 

@@ -4,6 +4,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
+#include "evg/io/read_limits.hpp"
 #include "json_geometry.hpp"
 
 namespace evg::io {
@@ -17,6 +18,7 @@ constexpr const char* kFormat = "evgrid-calibration";
 json parse_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path, "cannot open calibration file");
+  check_json_file_size(path);
   try {
     return json::parse(in);
   } catch (const json::parse_error& e) {

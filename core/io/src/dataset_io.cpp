@@ -1,9 +1,11 @@
 #include <filesystem>
 #include <fstream>
+#include <unordered_set>
 
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/dataset.hpp"
+#include "evg/io/read_limits.hpp"
 #include "json_geometry.hpp"
 
 namespace evg::io {
@@ -17,6 +19,7 @@ namespace {
 json load_json(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw IoError(file, "cannot open (is this a data set directory?)");
+  check_json_file_size(file);
   try {
     return json::parse(in);
   } catch (const json::parse_error& e) {
@@ -65,16 +68,21 @@ Dataset read_dataset_json(const std::string& dir, const std::string& file) {
   d.name = get<std::string>(j, "name", file, "");
   d.seed = get<std::uint64_t>(j, "seed", file, "");
   d.grid = detail::grid_from_json(get<json>(j, "grid", file, ""), file, "grid");
+  // Mapping holds the grid as float log-odds (and as much again while it works).
+  check_fits_in_memory(file, "grid", std::uint64_t(d.grid.cell_count()) * sizeof(float));
   d.floor_z = get<double>(j, "floor_z", file, "");
   d.rig = detail::rig_from_json(get<json>(j, "rig", file, ""), file, "rig");
   const json views = get<json>(j, "views", file, "");
   if (!views.is_array()) throw InputError(file, 0, "views", "must be an array of views");
+  std::unordered_set<std::string> ids;
   for (std::size_t i = 0; i < views.size(); ++i) {
     const std::string where = "views[" + std::to_string(i) + "]";
     const json& v = views[i];
     if (!v.is_object()) throw InputError(file, 0, where, "must be an object");
     ViewRecord r;
     r.id = get<std::string>(v, "id", file, where);
+    if (!ids.insert(r.id).second)
+      throw InputError(file, 0, where + ".id", "'" + r.id + "' is the id of an earlier view too");
     r.kind = kind_from(get<std::string>(v, "kind", file, where), file, where);
     r.stop = get<int>(v, "stop", file, where);
     r.heading_rad = get<double>(v, "heading_rad", file, where);

@@ -1,11 +1,14 @@
 #include "evg/io/grid_io.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
+#include "evg/io/read_limits.hpp"
 
 namespace evg::io {
 namespace {
@@ -64,6 +67,37 @@ Header read_header(std::ifstream& in, const std::string& path, const char* magic
   return h;
 }
 
+/// The header's payload against the bytes the file holds and this machine's memory, before
+/// anything of that size is allocated (an 80-byte file claiming 2^31 cells is refused at once).
+void check_payload_size(const std::string& path, std::uint64_t count, std::uint64_t bytes_each,
+                        std::uint64_t expected_total) {
+  const std::uint64_t file_bytes = file_size_of(path);
+  const std::uint64_t after_header = file_bytes < sizeof(Header) ? 0 : file_bytes - sizeof(Header);
+  check_count_fits_file(path, "cells", count, bytes_each, after_header);
+  if (after_header != expected_total)
+    throw IoError(path, "truncated or padded: the header says " + std::to_string(count) +
+                            " cells (" + describe_bytes(expected_total) + ") but the file holds " +
+                            describe_bytes(after_header) + " after its header");
+  check_fits_in_memory(path, "cells", expected_total);
+}
+
+/// Evidence is finite log-odds: a NaN or infinite cell is corrupt, named by its index and value.
+void check_finite(const std::string& path, const DenseGrid<float>& g) {
+  const float* v = g.data();
+  for (std::size_t n = 0; n < g.size(); ++n)
+    if (!std::isfinite(v[n])) {
+      const auto& d = g.spec().dims;
+      const std::size_t i = n % d.x(), j = (n / d.x()) % d.y(),
+                        k = n / (std::size_t(d.x()) * d.y());
+      throw InputError(
+          path, 0,
+          "cell (" + std::to_string(i) + ", " + std::to_string(j) + ", " + std::to_string(k) + ")",
+          "log-odds " + std::to_string(v[n]) + " is not finite");
+    }
+}
+template <class T>
+void check_finite(const std::string&, const DenseGrid<T>&) {}
+
 void read_payload(std::ifstream& in, const std::string& path, void* dst, std::size_t bytes) {
   if (!in.read(static_cast<char*>(dst), std::streamsize(bytes)))
     throw IoError(path, "truncated: payload shorter than the header says");
@@ -78,7 +112,7 @@ void write_dense(const std::string& path, const DenseGrid<T>& g, GridDType dtype
     const Header h = make_header(kGridMagic, g.spec(), std::uint32_t(dtype), g.size());
     out.write(reinterpret_cast<const char*>(&h), sizeof h);
     out.write(reinterpret_cast<const char*>(g.data()), std::streamsize(g.size() * sizeof(T)));
-    if (!out.flush()) throw IoError(path, "write failed (disk full?)");
+    if (!out.flush()) throw IoError(path, std::string("write failed: ") + std::strerror(errno));
   });
 }
 
@@ -91,8 +125,10 @@ DenseGrid<T> read_dense(const std::string& path, GridDType want) {
                             std::to_string(std::uint32_t(want)) + " was expected");
   const GridSpec s = spec_of(h, path);
   if (h.count != s.cell_count()) throw IoError(path, "cell count does not match the dimensions");
+  check_payload_size(path, h.count, sizeof(T), h.count * sizeof(T));
   DenseGrid<T> g(s);
   read_payload(in, path, g.data(), g.size() * sizeof(T));
+  check_finite(path, g);
   return g;
 }
 
@@ -145,7 +181,7 @@ void write_colours(const std::string& path, const SparseColours& c) {
     if (kind == 2)
       out.write(reinterpret_cast<const char*>(c.variance.data()),
                 std::streamsize(c.variance.size() * 4));
-    if (!out.flush()) throw IoError(path, "write failed (disk full?)");
+    if (!out.flush()) throw IoError(path, std::string("write failed: ") + std::strerror(errno));
   });
 }
 
@@ -156,6 +192,8 @@ SparseColours read_colours(const std::string& path) {
   c.spec = spec_of(h, path);
   if (h.dtype != 1 && h.dtype != 2) throw IoError(path, "unknown colour kind");
   if (h.count > c.spec.cell_count()) throw IoError(path, "more colours than cells");
+  const std::uint64_t each = h.dtype == 2 ? 11 : 7;  // index, rgb[, variance]
+  check_payload_size(path, h.count, each, h.count * each);
   c.cells.resize(h.count);
   c.rgb.resize(h.count);
   if (!in.read(reinterpret_cast<char*>(c.cells.data()), std::streamsize(h.count * 4)) ||

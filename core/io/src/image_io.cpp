@@ -6,15 +6,38 @@
 
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
+#include "evg/io/read_limits.hpp"
 
 namespace evg::io {
 namespace {
 
+/// The header's size against the stated limits and this machine's memory, and (when given)
+/// against the size the calibration expects.
+void check_spec(const std::string& path, const OIIO::ImageSpec& spec, std::size_t bytes_each,
+                const std::string& view_id, const std::string& camera, int width, int height) {
+  if (spec.width < 1 || spec.height < 1 || spec.width > kMaxImageSide ||
+      spec.height > kMaxImageSide || spec.nchannels < 1 || spec.nchannels > 4)
+    throw IoError(path, "image of " + std::to_string(spec.width) + "x" +
+                            std::to_string(spec.height) + " pixels and " +
+                            std::to_string(spec.nchannels) + " channels is out of bounds (1.." +
+                            std::to_string(kMaxImageSide) + " a side, 1..4 channels)");
+  if (width > 0 && (spec.width != width || spec.height != height))
+    throw InputError(path, 0, "view " + view_id + " camera " + camera,
+                     "image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                         " but the calibration says " + std::to_string(width) + "x" +
+                         std::to_string(height));
+  check_fits_in_memory(path, "pixels",
+                       std::uint64_t(spec.width) * std::uint64_t(spec.height) *
+                           std::uint64_t(spec.nchannels) * bytes_each);
+}
+
 template <class T>
-Image<T> read_any(const std::string& path, OIIO::TypeDesc type) {
+Image<T> read_any(const std::string& path, OIIO::TypeDesc type, const std::string& view_id = "",
+                  const std::string& camera = "", int width = 0, int height = 0) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw IoError(path, "cannot open image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
+  check_spec(path, spec, sizeof(T), view_id, camera, width, height);
   Image<T> img(spec.width, spec.height, spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, type, img.data.data()))
     throw IoError(path, "cannot read image: " + in->geterror());
@@ -45,6 +68,11 @@ ImageU8 read_image_u8(const std::string& path) {
 }
 ImageF read_image_f32(const std::string& path) {
   return read_any<float>(path, OIIO::TypeDesc::FLOAT);
+}
+
+ImageU8 read_camera_image(const std::string& path, const std::string& view_id,
+                          const std::string& camera, int width, int height) {
+  return read_any<std::uint8_t>(path, OIIO::TypeDesc::UINT8, view_id, camera, width, height);
 }
 
 void write_png(const std::string& path, const ImageU8& image) {

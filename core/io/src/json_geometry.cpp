@@ -4,6 +4,9 @@
 
 namespace evg::io::detail {
 
+/// More cameras than any rig has: a count beyond it is a corrupt or hostile file.
+constexpr std::size_t kMaxRigCameras = 64;
+
 template <class T>
 T get(const json& j, const char* key, const std::string& file, const std::string& where) {
   const std::string path = where.empty() ? key : where + "." + key;
@@ -88,6 +91,10 @@ Rig rig_from_json(const json& j, const std::string& file, const std::string& key
   const json cams = get<json>(j, "cameras", file, key);
   if (!cams.is_array() || cams.empty())
     throw InputError(file, 0, key + ".cameras", "needs at least one camera");
+  if (cams.size() > kMaxRigCameras)
+    throw InputError(file, 0, key + ".cameras",
+                     std::to_string(cams.size()) + " cameras, more than the " +
+                         std::to_string(kMaxRigCameras) + " a rig may have");
   Rig rig;
   for (std::size_t i = 0; i < cams.size(); ++i) {
     const std::string where = key + ".cameras[" + std::to_string(i) + "]";

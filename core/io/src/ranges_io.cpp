@@ -5,10 +5,12 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <unordered_set>
 
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/calibration_io.hpp"
+#include "evg/io/read_limits.hpp"
 
 namespace evg::io {
 namespace {
@@ -51,25 +53,34 @@ class Writer {
   std::ofstream& out_;
 };
 
+/// Reads the file front to back, knowing how many bytes are left: every count is checked
+/// against them (each item's smallest encoding) before anything of that size is allocated.
 class Reader {
  public:
-  Reader(std::ifstream& in, std::string path) : in_(in), path_(std::move(path)) {}
+  Reader(std::ifstream& in, std::string path, std::uint64_t remaining)
+      : in_(in), path_(std::move(path)), remaining_(remaining) {}
   template <class T>
   T get() {
     T v;
-    if (!in_.read(reinterpret_cast<char*>(&v), sizeof(T)))
+    if (remaining_ < sizeof(T) || !in_.read(reinterpret_cast<char*>(&v), sizeof(T)))
       throw IoError(path_, "truncated ranges file");
+    remaining_ -= sizeof(T);
     return v;
   }
-  std::uint32_t count(const char* what) {
+  /// A count of items of at least `min_bytes_each` bytes that must still be in the file.
+  std::uint32_t count(const char* what, std::uint64_t min_bytes_each) {
     const auto n = get<std::uint32_t>();
-    if (n > kMaxCount) throw IoError(path_, std::string("corrupt ranges file: bad ") + what);
+    if (n > kMaxCount)
+      throw IoError(path_, std::string("corrupt ranges file: ") + std::to_string(n) + " " + what +
+                               " (at most " + std::to_string(kMaxCount) + ")");
+    check_count_fits_file(path_, what, n, min_bytes_each, remaining_);
     return n;
   }
   std::string get_string() {
-    std::string s(count("string length"), '\0');
+    std::string s(count("string bytes", 1), '\0');
     if (!in_.read(s.data(), std::streamsize(s.size())))
       throw IoError(path_, "truncated ranges file");
+    remaining_ -= s.size();
     return s;
   }
   const std::string& path() const { return path_; }
@@ -77,7 +88,15 @@ class Reader {
  private:
   std::ifstream& in_;
   std::string path_;
+  std::uint64_t remaining_;
 };
+
+// The smallest encodings (docs/stereo.md, "Ranges file"): a view is its id's length and its
+// feature count; a feature its camera, pixel, origin, direction, best index and count; a
+// hypothesis a 16-bit range and a 16-bit cost.
+constexpr std::uint64_t kMinViewBytes = 4 + 4;
+constexpr std::uint64_t kMinFeatureBytes = 4 + 2 * 4 + 3 * 8 + 3 * 8 + 4 + 4;
+constexpr std::uint64_t kHypothesisBytes = 2 + 2;
 
 void write_feature(Writer& w, const RangedFeature& f, double max_range_m) {
   w.put(std::int32_t(f.camera));
@@ -98,7 +117,7 @@ RangedFeature read_feature(Reader& r, double max_range_m) {
   for (int k = 0; k < 3; ++k) f.origin_world[k] = r.get<double>();
   for (int k = 0; k < 3; ++k) f.direction_world[k] = r.get<double>();
   f.best = r.get<std::int32_t>();
-  const std::uint32_t n = r.count("hypothesis count");
+  const std::uint32_t n = r.count("hypotheses", kHypothesisBytes);
   if (f.best < -1 || f.best >= std::int64_t(n))
     throw IoError(r.path(), "corrupt ranges file: best index out of range");
   f.ranges.resize(n);
@@ -157,7 +176,7 @@ RangesFile read_ranges(const std::string& path) {
   char magic[8];
   if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0)
     throw IoError(path, "not an evgrid ranges file (bad magic)");
-  Reader r(in, path);
+  Reader r(in, path, file_size_of(path) - 8);
   const auto version = r.get<std::uint32_t>();
   if (version != 1 && version != kRangesFormatVersion)
     throw IoError(path, "ranges format version " + std::to_string(version) +
@@ -165,7 +184,7 @@ RangesFile read_ranges(const std::string& path) {
                             std::to_string(kRangesFormatVersion) + ")");
   RangesFile file;
   file.dataset = r.get_string();
-  file.cameras.resize(r.count("camera count"));
+  file.cameras.resize(r.count("cameras", 4));
   for (int& c : file.cameras) c = r.get<std::int32_t>();
   file.max_range_m = r.get<double>();
   if (!(file.max_range_m > 0 && file.max_range_m < 1000))
@@ -174,10 +193,13 @@ RangesFile read_ranges(const std::string& path) {
     const std::string rig = r.get_string();
     if (!rig.empty()) file.rig = io::rig_from_json_text(rig, path);
   }
-  file.views.resize(r.count("view count"));
+  file.views.resize(r.count("views", kMinViewBytes));
+  std::unordered_set<std::string> ids;
   for (ViewRanges& v : file.views) {
     v.view_id = r.get_string();
-    v.features.resize(r.count("feature count"));
+    if (!ids.insert(v.view_id).second)
+      throw InputError(path, 0, "view " + v.view_id, "appears twice in the ranges file");
+    v.features.resize(r.count("features", kMinFeatureBytes));
     for (RangedFeature& f : v.features) f = read_feature(r, file.max_range_m);
   }
   if (in.peek() != std::char_traits<char>::eof())

@@ -54,7 +54,9 @@ std::vector<ColourSource> load_colour_sources(const io::Dataset& dataset,
     s.kind = w.view->kind;
     s.camera = dataset.rig.cameras[w.camera].model;
     s.T_world_camera = dataset.rig.T_world_camera(w.view->T_world_rig, w.camera);
-    s.image = io::read_image_u8(dataset.path(w.view->plain[w.camera]));
+    s.image =
+        io::read_camera_image(dataset.path(w.view->plain[w.camera]), w.view->id,
+                              dataset.rig.cameras[w.camera].name, s.camera.width, s.camera.height);
     const std::size_t n = ++done;
     if (!progress) return;
     std::lock_guard<std::mutex> lock(progress_mutex);

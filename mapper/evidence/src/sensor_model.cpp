@@ -8,6 +8,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
+#include "evg/io/read_limits.hpp"
 
 namespace evg::mapper {
 namespace {
@@ -133,6 +134,7 @@ void save_sensor_model(const std::string& path, const SensorModel& model) {
 SensorModel load_sensor_model(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path, "cannot open sensor model");
+  io::check_json_file_size(path);
   std::stringstream buffer;
   buffer << in.rdbuf();
   return sensor_model_from_json(buffer.str(), path);

@@ -130,7 +130,9 @@ std::vector<ImageU8> read_textured_images(const io::Dataset& dataset, std::size_
     if (cam >= int(v.textured.size()) || v.textured[cam].empty())
       throw InputError(dataset.path("dataset.json"), 0, "textured",
                        "view " + v.id + " has no textured image for camera " + std::to_string(cam));
-    images[cam] = io::read_image_u8(dataset.path(v.textured[cam]));
+    const RigCamera& rc = dataset.rig.cameras[cam];
+    images[cam] = io::read_camera_image(dataset.path(v.textured[cam]), v.id, rc.name,
+                                        rc.model.width, rc.model.height);
   }
   return images;
 }

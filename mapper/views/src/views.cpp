@@ -74,6 +74,17 @@ std::vector<Standpoint> traverse_standpoints(const io::Dataset& dataset, double 
   if (stops.empty())
     throw InputError(dataset.path("dataset.json"), 0, "views", "no ground views to traverse");
   if (between < 0) throw InputError("", 0, "between", "must be >= 0");
+  const double frames = double(stops.size() - 1) * (double(between) + 1) + 1;
+  if (frames > double(kMaxRunthroughFrames))
+    throw InputError(
+        "", 0, "between",
+        std::to_string(between) + " frames between each of " + std::to_string(stops.size()) +
+            " stops make " + std::to_string(std::llround(frames)) +
+            " frames per height, over the " + std::to_string(kMaxRunthroughFrames) +
+            " a runthrough may have (at most " +
+            std::to_string((kMaxRunthroughFrames - 1) / std::max<std::size_t>(1, stops.size() - 1) -
+                           1) +
+            " between)");
   std::vector<Standpoint> out;
   for (std::size_t s = 0; s < stops.size(); ++s) {
     const Vec3 next = s + 1 < stops.size() ? stops[s + 1] : stops[s];

@@ -195,6 +195,26 @@ TEST(Standpoints, FollowTheTraverseAtTheRequestedHeight) {
   EXPECT_THROW((void)traverse_standpoints(io::Dataset{}, 0.5), InputError);
 }
 
+TEST(Standpoints, RefusesBetweenBeyondTheFrameLimitNamingTheCount) {
+  io::Dataset ds;  // 25 stops, as the default hallway
+  for (int stop = 0; stop < 25; ++stop) {
+    io::ViewRecord v;
+    v.stop = stop;
+    v.T_world_rig = make_pose(Vec3(0.4 * stop, 0, 0.6), 0);
+    ds.views.push_back(v);
+  }
+  try {
+    (void)traverse_standpoints(ds, 0.5, 1000000);  // issue 16: 34 h of rendering accepted
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "between");
+    EXPECT_NE(std::string(e.what()).find("24000025 frames"), std::string::npos) << e.what();
+  }
+  const int most = int(kMaxRunthroughFrames - 1) / 24 - 1;  // the largest the message offers
+  EXPECT_LE(traverse_standpoints(ds, 0.5, most).size(), kMaxRunthroughFrames);
+  EXPECT_THROW((void)traverse_standpoints(ds, 0.5, most + 1), InputError);
+}
+
 TEST(Runthrough, WritesFramesAndAnAnimatedGif) {
   const Scene s = red_wall();
   const io::SparseColours c = s.colours();

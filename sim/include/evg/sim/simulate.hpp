@@ -30,7 +30,8 @@ struct SimulateResult {
 };
 
 /// Renders every view of `scene` (already made quick if wanted) and writes the data set to
-/// `out_dir`. Everything is built under `out_dir + ".partial"` and moved into place at the end,
+/// `out_dir`. Everything is built under `out_dir.partial-<pid>-<random>` (io::StagingDir) and
+/// published at the end (by the open io::OutputTransaction, if any),
 /// replacing an older `out_dir` only on success. Deterministic for a given scene and seed.
 /// Throws evg::InputError for bad options or scene values, evg::IoError when writing fails.
 [[nodiscard]] SimulateResult simulate(const Scene& scene, const SimulateOptions& options,

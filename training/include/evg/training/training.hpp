@@ -100,9 +100,9 @@ struct TrainingExportResult {
 };
 
 /// Exports the chosen views of the data set in `dataset_dir` (which must hold truth/) into
-/// `out_dir`, built under `out_dir.partial-<pid>` and renamed into place whole (replacing an
-/// older `out_dir`). Throws evg::InputError when `out_dir` equals or lies inside the data set
-/// (or holds it), or a view is not a ground view; evg::IoError for unreadable inputs.
+/// `out_dir`, built under `out_dir.partial-<pid>-<random>` and published into place whole
+/// (replacing an older `out_dir`). Throws evg::InputError when `out_dir` equals or lies inside the
+/// data set (or holds it), or a view is not a ground view; evg::IoError for unreadable inputs.
 TrainingExportResult export_training(const std::string& dataset_dir, const std::string& out_dir,
                                      const TrainingExportOptions& options,
                                      const ProgressFn& progress = {});

@@ -1,20 +1,21 @@
 #pragma once
-// Nothing half-written: files go to a temporary name and are renamed into place; a whole
-// output directory is built under a staging name and renamed when complete.
+// Nothing half-written: a file goes to a temporary name of this run and is renamed into place;
+// a whole output folder is built under a staging name and published when complete. Inside an
+// open io::OutputTransaction (evg/io/staged_output.hpp) both wait for the transaction's commit.
 #include <functional>
 #include <string>
 
 namespace evg::io {
 
-/// A temporary path beside `path` that keeps its extension (image writers choose by it).
-std::string temp_path_for(const std::string& path);
-
-/// Runs write(tmp) and renames tmp onto path; removes tmp if write throws.
+/// Runs write(tmp) on a temporary path beside `path` (same extension, unique to this run) and
+/// renames it onto `path`, or hands it to the open transaction; removes tmp if write throws.
+/// A missing, non-folder or read-only parent is an IoError naming that cause, before writing.
 void write_atomically(const std::string& path,
                       const std::function<void(const std::string&)>& write);
 
-/// Builds `final_dir` under `final_dir + ".partial"`; commit() swaps it into place (replacing
-/// an older `final_dir`). Without commit() the staging directory is removed.
+/// Builds `final_dir` under `final_dir.partial-<pid>-<random>`; commit() publishes it (an
+/// older `final_dir` is replaced by an atomic exchange), or hands it to the open transaction.
+/// Without commit() the staging folder is removed.
 class StagingDir {
  public:
   explicit StagingDir(std::string final_dir);

@@ -12,6 +12,15 @@ ImageU8 read_image_u8(const std::string& path);
 /// Reads a float image (OpenEXR depth: one channel, metres).
 ImageF read_image_f32(const std::string& path);
 
+/// Images larger than this on a side (or with more than 4 channels) are refused from their
+/// header, before their pixels are allocated.
+constexpr int kMaxImageSide = 32768;
+
+/// A camera's image of a view: InputError naming the file, the view and the camera when its
+/// size is not the calibration's `width` x `height` (checked from the header, before decoding).
+ImageU8 read_camera_image(const std::string& path, const std::string& view_id,
+                          const std::string& camera, int width, int height);
+
 void write_png(const std::string& path, const ImageU8& image);
 /// Writes an OpenEXR file with float channels (zip-compressed, lossless).
 void write_exr(const std::string& path, const ImageF& image);

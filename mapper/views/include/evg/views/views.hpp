@@ -56,9 +56,13 @@ struct Standpoint {
 /// Parses "x,y,z,yaw" (metres, degrees). Throws evg::InputError naming `key` and the text.
 [[nodiscard]] Standpoint parse_standpoint(const std::string& text, const std::string& key);
 
+/// A runthrough holds every frame in memory for its GIF: more frames than this are refused.
+constexpr std::size_t kMaxRunthroughFrames = 2000;
+
 /// Standpoints along the data set's traverse at `height_m` above the floor: one per stop (the
 /// mean position of its ground views) plus `between` interpolated ones between stops, facing the
-/// direction of travel. Throws evg::InputError if the data set has no ground views.
+/// direction of travel. Throws evg::InputError if the data set has no ground views, or (naming
+/// `between` and the frame count it would make) beyond kMaxRunthroughFrames.
 [[nodiscard]] std::vector<Standpoint> traverse_standpoints(const io::Dataset& dataset,
                                                            double height_m, int between = 1);
 
