@@ -25,10 +25,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto start = std::chrono::steady_clock::now();
+  // Every output of the command is staged and published together after it returns; an error
+  // (or a kill) before that leaves the old outputs untouched and nothing new.
+  evg::io::OutputTransaction outputs;
+  // Said after an error when the command had already staged outputs (it may have printed
+  // "wrote ..." for them): none of them was published.
+  const auto nothing_written = [&] {
+    if (outputs.staged_count() > 0)
+      std::fprintf(stderr, "evgrid: no output was written (a command writes all or none)\n");
+  };
   try {
-    // Every output of the command is staged and published together after it returns; an
-    // error (or a kill) before that leaves the old outputs untouched and nothing new.
-    evg::io::OutputTransaction outputs;
     try {
       app.parse(argc, argv);
     } catch (const evg::app::ExitStatus&) {
@@ -45,6 +51,7 @@ int main(int argc, char** argv) {
     return s.code;
   } catch (const evg::Error& e) {
     std::fprintf(stderr, "evgrid: error: %s\n", e.what());
+    nothing_written();
     return 2;
   } catch (const std::bad_alloc&) {
     // Work too large for this machine is the user's to change, like bad input (README).
@@ -54,6 +61,7 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "evgrid: internal error: %s\n", e.what());
+    nothing_written();
     return 70;
   }
   std::fprintf(stderr, "evgrid %s: %.2f s, peak memory %.0f MiB\n",

@@ -2,11 +2,12 @@
 // and published together, so when one of them cannot be written the others are not left
 // behind either, nor the folders made for them, and an older output stays as it was.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "evg/io/grid_io.hpp"
 #include "evg/test/cli_run.hpp"
@@ -21,12 +22,7 @@ CliRun evgrid(const std::string& args, const TempDir& tmp) {
   return evg::test::run_cli(EVG_EVGRID, args, tmp);
 }
 
-std::string read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using evg::test::read_file;
 
 /// Names in `dir` other than `keep` (staging debris, files of a failed run).
 std::vector<std::string> others(const std::string& dir, const std::vector<std::string>& keep) {
@@ -81,6 +77,7 @@ TEST(FailedRunsWriteNothing, ExportLeavesNoPlyWhenTheBtFails) {
                           tmp);
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("nodir' does not exist"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no output was written"), std::string::npos) << r.output;
   EXPECT_EQ(others(tmp.path(), {"g.evg", "g.colour.evc", "log.txt"}), std::vector<std::string>{})
       << r.output;
 }
@@ -93,7 +90,7 @@ TEST(FailedRunsWriteNothing, ExportKeepsTheOldPlyWhenTheBtFails) {
                               tmp.file("nodir/x.bt"),
                           tmp);
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_EQ(read(tmp.file("x.ply")), "the old cloud");
+  EXPECT_EQ(read_file(tmp.file("x.ply")), "the old cloud");
 }
 
 TEST(FailedRunsWriteNothing, RenderLeavesNoPanoramaNorFolderWhenThePlanFails) {
@@ -147,6 +144,30 @@ TEST_F(FailedRuns, MapOverAnOldGridReplacesItWholeAndLeavesNoStaging) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(evg::io::read_grid_f32(tmp.file("m.evg")).spec().dims.x(), 128);
   EXPECT_EQ(others(tmp.path(), {"log.txt", "m.evg"}), std::vector<std::string>{});
+}
+
+TEST_F(FailedRuns, OutOfMemoryIsAClearUserErrorNotAnInternalOne) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "sanitizers reserve more address space than the limit below allows";
+#endif
+  TempDir tmp;  // issue 16: out of memory was exit 70 with the library's raw text
+  fs::copy(dataset(), tmp.file("big"), fs::copy_options::recursive);
+  std::ifstream in(tmp.file("big/dataset.json"));
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string dims = "\"dims\": [", big = "\"dims\": [2048, 2048, 200], \"was\": [";
+  ASSERT_NE(text.find(dims), std::string::npos) << text.substr(0, 300);
+  text.replace(text.find(dims), dims.size(), big);  // 3.4 GB of float cells
+  std::ofstream(tmp.file("big/dataset.json")) << text;
+  const std::string log = tmp.file("log.txt");
+  const std::string cmd = "(ulimit -v 2500000; " + std::string(EVG_EVGRID) + " map " +
+                          tmp.file("big") + " --out " + tmp.file("m.evg") + ") > " + log + " 2>&1";
+  const int raw = std::system(cmd.c_str());
+  const std::string output = read_file(log);
+  ASSERT_TRUE(WIFEXITED(raw)) << output;
+  EXPECT_EQ(WEXITSTATUS(raw), 2) << output;
+  EXPECT_NE(output.find("memory"), std::string::npos) << output;
+  EXPECT_EQ(output.find("internal error"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(tmp.file("m.evg")));
 }
 
 }  // namespace

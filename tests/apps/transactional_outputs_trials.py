@@ -17,6 +17,7 @@ import argparse
 import hashlib
 import os
 import random
+import re
 import shutil
 import subprocess
 import sys
@@ -71,7 +72,6 @@ class Case:
 
 def two_view_scene(scene, folder):
     """The scene with a traverse of 2 stops, 1 heading, beside a link to its assets."""
-    import re
     with open(scene) as f:
         text = f.read()
     text, n1 = re.subn(r"(?m)^(\s+stops:)\s*\d+", r"\1 2", text)
@@ -172,6 +172,7 @@ def main():
     args = ap.parse_args()
     evgrid, scene = os.path.abspath(args.evgrid), os.path.abspath(args.scene)
     rng = random.Random(args.seed)
+    started = time.monotonic()
     root = tempfile.mkdtemp(prefix="evg-txn-")
     try:
         def folder(name):
@@ -217,6 +218,8 @@ def main():
                 failures.append("%s: staging left after a whole run: %s" % (case.name, debris))
             print("%-8s run %.2f s; %d kills: %s; %d pairs: %s" %
                   (case.name, case.seconds, args.trials, killed, args.trials, paired), flush=True)
+        print("%d commands, %d kills and %d pairs each: %.0f s" %
+              (len(cases), args.trials, args.trials, time.monotonic() - started))
         for f in failures:
             print("FAIL " + f)
         return 1 if failures else 0

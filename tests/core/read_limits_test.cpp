@@ -22,10 +22,7 @@ namespace evg::io {
 namespace {
 namespace fs = std::filesystem;
 
-std::string bytes_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
+using test::read_file;
 
 void write_bytes(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
@@ -55,8 +52,8 @@ std::string what_of(const std::function<void()>& f) {
 TEST(GridReader, RefusesHeaderClaimingMoreCellsThanFileHolds) {
   test::TempDir tmp;
   write_grid(tmp.file("g.evg"), DenseGrid<float>(tiny_spec(), 0.0f));
-  std::string header = bytes_of(tmp.file("g.evg")).substr(0, 80);  // 80 bytes, no payload
-  const std::int32_t dims[3] = {2048, 1024, 1024};                 // 2^31 cells, 8.6 GB
+  std::string header = read_file(tmp.file("g.evg")).substr(0, 80);  // 80 bytes, no payload
+  const std::int32_t dims[3] = {2048, 1024, 1024};                  // 2^31 cells, 8.6 GB
   for (int a = 0; a < 3; ++a) patch(header, 16 + 4 * a, dims[a]);
   patch(header, 64, std::uint64_t(1) << 31);
   write_bytes(tmp.file("huge.evg"), header);
@@ -91,7 +88,7 @@ TEST(GridReader, RefusesColourFileClaimingMoreColoursThanItHolds) {
   c.cells = {1, 5};
   c.rgb = {{1, 2, 3}, {4, 5, 6}};
   write_colours(tmp.file("c.evc"), c);
-  std::string bytes = bytes_of(tmp.file("c.evc"));
+  std::string bytes = read_file(tmp.file("c.evc"));
   patch(bytes, 64, std::uint64_t(20));  // within the cell count, far past the file's end
   write_bytes(tmp.file("c.evc"), bytes);
   const std::string what = what_of([&] { (void)read_colours(tmp.file("c.evc")); });
@@ -108,7 +105,7 @@ RangesFile no_views() {
 TEST(RangesReader, RefusesSmallFileClaimingHundredMillionViews) {
   test::TempDir tmp;
   write_ranges(tmp.file("r.evr"), no_views());
-  std::string bytes = bytes_of(tmp.file("r.evr"));
+  std::string bytes = read_file(tmp.file("r.evr"));
   patch(bytes, bytes.size() - 4, std::uint32_t(100000000));  // the view count comes last
   write_bytes(tmp.file("r.evr"), bytes);
   const std::string what = what_of([&] { (void)read_ranges(tmp.file("r.evr")); });

@@ -9,7 +9,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
@@ -27,12 +26,7 @@ void put(const std::string& path, const std::string& text) {
   write_atomically(path, [&](const std::string& tmp) { std::ofstream(tmp) << text; });
 }
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using evg::test::read_file;
 
 std::size_t entries(const std::string& dir) {
   std::size_t n = 0;
@@ -67,11 +61,11 @@ TEST(StagedOutput, NothingAppearsBeforeCommitAndEverythingAfter) {
     put(tmp.file("b.json"), "new b");
     EXPECT_FALSE(fs::exists(tmp.file("a.json")));
     EXPECT_EQ(tx.staged_count(), 2u);
-    EXPECT_EQ(read(tx.readable_path(tmp.file("a.json"))), "new a");
+    EXPECT_EQ(read_file(tx.readable_path(tmp.file("a.json"))), "new a");
     tx.commit();
   }
-  EXPECT_EQ(read(tmp.file("a.json")), "new a");
-  EXPECT_EQ(read(tmp.file("b.json")), "new b");
+  EXPECT_EQ(read_file(tmp.file("a.json")), "new a");
+  EXPECT_EQ(read_file(tmp.file("b.json")), "new b");
   EXPECT_EQ(entries(tmp.path()), 2u);  // no staging left
 }
 
@@ -87,7 +81,7 @@ TEST(StagedOutput, FailedCommandLeavesOldOutputsAndNothingNew) {
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(read(tmp.file("grid.evg")), "old grid");
+  EXPECT_EQ(read_file(tmp.file("grid.evg")), "old grid");
   EXPECT_EQ(entries(tmp.path()), 1u);
 }
 
@@ -101,10 +95,10 @@ TEST(StagedOutput, ReplacesAnExistingFolderWhole) {
     StagingDir s(out);
     put(s.path() + "/dataset.json", "new");
     s.commit();
-    EXPECT_EQ(read(out + "/dataset.json"), "old");  // not yet: the transaction publishes
+    EXPECT_EQ(read_file(out + "/dataset.json"), "old");  // not yet: the transaction publishes
     tx.commit();
   }
-  EXPECT_EQ(read(out + "/dataset.json"), "new");
+  EXPECT_EQ(read_file(out + "/dataset.json"), "new");
   EXPECT_FALSE(fs::exists(out + "/old_only"));
   EXPECT_EQ(entries(tmp.path()), 1u);
 }
@@ -129,9 +123,9 @@ TEST(StagedOutput, AFailedPublishPutsTheEarlierOutputsBack) {
   put(tmp.file("b.txt"), "new b");
   tx.adopt(tmp.file("vanished.partial"), tmp.file("c.txt"));  // its staged copy is gone
   EXPECT_THROW(tx.commit(), IoError);
-  EXPECT_EQ(read(tmp.file("a.txt")), "old a");
+  EXPECT_EQ(read_file(tmp.file("a.txt")), "old a");
   EXPECT_FALSE(fs::exists(tmp.file("b.txt")));
-  EXPECT_EQ(read(tmp.file("c.txt")), "old c");
+  EXPECT_EQ(read_file(tmp.file("c.txt")), "old c");
   EXPECT_EQ(entries(tmp.path()), 2u);
 }
 
@@ -142,7 +136,7 @@ TEST(StagedOutput, ImmediateWritesAreNotDeferred) {
     const evg::io::ImmediateWrites now;
     put(tmp.file("checkpoint.json"), "state");
   }
-  EXPECT_EQ(read(tmp.file("checkpoint.json")), "state");
+  EXPECT_EQ(read_file(tmp.file("checkpoint.json")), "state");
   EXPECT_EQ(tx.staged_count(), 0u);
 }
 
@@ -172,7 +166,7 @@ TEST(StagedOutput, FolderMovedAsideByAKilledRunIsRestoredWhenTheOutputIsMissing)
   fs::create_directories(aside);
   put(aside + "/dataset.json", "the only whole copy");
   EXPECT_EQ(evg::io::clean_stale_staging(out), 1u);
-  EXPECT_EQ(read(out + "/dataset.json"), "the only whole copy");
+  EXPECT_EQ(read_file(out + "/dataset.json"), "the only whole copy");
   EXPECT_FALSE(fs::exists(aside));
 }
 
@@ -198,12 +192,12 @@ TEST(StagedOutput, PublishExchangesSoTheOldVersionIsNeverGone) {
   put(staged + "/v", "new");
   std::string aside;
   const evg::io::Publish how = evg::io::publish(staged, out, &aside);
-  EXPECT_EQ(read(out + "/v"), "new");
+  EXPECT_EQ(read_file(out + "/v"), "new");
   if (how == evg::io::Publish::kExchanged) {
-    EXPECT_EQ(read(staged + "/v"), "old");
+    EXPECT_EQ(read_file(staged + "/v"), "old");
   }
   if (how == evg::io::Publish::kMovedAside) {
-    EXPECT_EQ(read(aside + "/v"), "old");
+    EXPECT_EQ(read_file(aside + "/v"), "old");
   }
   EXPECT_NE(how, evg::io::Publish::kNew);
 }

@@ -46,8 +46,9 @@ void check_fits_in_memory(const std::string& path, const std::string& what, std:
 void check_json_file_size(const std::string& path) {
   const std::uint64_t size = file_size_of(path);
   if (size > kMaxJsonFileBytes)
-    throw IoError(path, "is " + describe_bytes(size) + ", over the " +
-                            describe_bytes(kMaxJsonFileBytes) + " a JSON file of evgrid may hold");
+    throw IoError(path, "is " + std::to_string(size) + " bytes, over the " +
+                            std::to_string(kMaxJsonFileBytes) +
+                            " (256 MiB) a JSON file of evgrid may hold");
 }
 
 void check_count_fits_file(const std::string& path, const std::string& what, std::uint64_t count,

@@ -17,4 +17,7 @@ class TempDir {
   std::string path_;
 };
 
+/// The whole content of the file at `path` (empty if it cannot be read).
+std::string read_file(const std::string& path);
+
 }  // namespace evg::test
