@@ -170,4 +170,17 @@ TEST_F(FailedRuns, OutOfMemoryIsAClearUserErrorNotAnInternalOne) {
   EXPECT_FALSE(fs::exists(tmp.file("m.evg")));
 }
 
+TEST_F(FailedRuns, ScoreWhosePicturesFailLeavesNoJson) {
+  TempDir tmp;
+  ASSERT_EQ(evgrid("map " + dataset() + " --views 0-1 --out " + tmp.file("m.evg"), tmp).status, 0);
+  std::ofstream(tmp.file("file")) << "a file where the pictures' folder would go";
+  const CliRun r = evgrid("score " + tmp.file("m.evg") + " --truth " + dataset() + " --json " +
+                              tmp.file("s.json") + " --pictures " + tmp.file("file/pics"),
+                          tmp);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("file/pics"), std::string::npos) << r.output;
+  EXPECT_EQ(others(tmp.path(), {"log.txt", "m.evg", "file"}), std::vector<std::string>{})
+      << r.output;
+}
+
 }  // namespace

@@ -59,13 +59,19 @@ void write_atomically(const std::string& path,
 StagingDir::StagingDir(std::string final_dir) : final_(std::move(final_dir)) {
   while (final_.size() > 1 && final_.back() == '/') final_.pop_back();
   const fs::path parent = fs::path(final_).parent_path();
-  if (!parent.empty()) make_output_directories(parent.string());
+  if (!parent.empty()) {
+    try {
+      make_output_directories(parent.string());
+    } catch (const IoError& e) {
+      throw IoError(final_, std::string("cannot make its folder: ") + e.what());
+    }
+  }
   if (!staged_detail::inside_zone(final_)) clean_stale_staging(final_);
   staging_ = staging_name(final_, false);
   std::error_code ec;
   if (!fs::create_directory(staging_, ec) || ec)
-    throw IoError(staging_, "cannot create the staging folder: " +
-                                (ec ? ec.message() : std::string("it exists")));
+    throw IoError(final_, "cannot create its staging folder " + staging_ + ": " +
+                              (ec ? ec.message() : std::string("it exists")));
   staged_detail::add_zone(staging_);
 }
 
