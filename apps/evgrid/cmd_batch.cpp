@@ -25,6 +25,7 @@
 #include "evg/batch/slurm_script.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
+#include "evg/io/staged_output.hpp"
 #include "output_guard.hpp"
 #include "terminal.hpp"
 
@@ -73,18 +74,6 @@ std::vector<Job> load(const BatchArgs& a, Layout& layout) {
   for (auto& j : jobs)
     if (layout.finished(j)) j.state = JobState::kSkipped;
   return jobs;
-}
-
-/// Removes OUT.partial and OUT.partial-<pid> left by a killed run of this job.
-void remove_stale_staging(const fs::path& out) {
-  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
-  std::error_code ec;
-  if (!fs::exists(parent, ec)) return;
-  const std::string stem = out.filename().string() + ".partial";
-  for (const auto& e : fs::directory_iterator(parent, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name == stem || name.rfind(stem + "-", 0) == 0) fs::remove_all(e.path(), ec);
-  }
 }
 
 std::string self_exe() { return fs::read_symlink("/proc/self/exe").string(); }
@@ -143,6 +132,8 @@ void keep_only_line(std::vector<Job>& jobs, int line, const std::string& manifes
 }
 
 void run_local(const BatchArgs& a) {
+  // The job markers are the state a resumed batch reads: written at once, not at the end.
+  const io::ImmediateWrites markers_now;
   Layout layout;
   std::vector<Job> jobs = load(a, layout);
   if (a.line > 0) keep_only_line(jobs, a.line, a.manifest);
@@ -192,7 +183,7 @@ void run_local(const BatchArgs& a) {
         continue;
       }
       if (!ready) continue;
-      remove_stale_staging(layout.out(j));
+      io::clean_stale_staging(layout.out(j).string());
       std::error_code ec;
       fs::remove(layout.marker(j), ec);
       j.started = std::chrono::steady_clock::now();
@@ -246,6 +237,8 @@ void run_local(const BatchArgs& a) {
 
 /// --slurm: writes one sbatch script per job array into the state folder and submits them.
 void submit_slurm(const BatchArgs& a) {
+  // The scripts must be in place before sbatch reads them, not when the command ends.
+  const io::ImmediateWrites scripts_now;
   batch::check_slurm_options(a.slurm_options);
   Layout layout;
   std::vector<Job> jobs = load(a, layout);
