@@ -13,6 +13,7 @@ option(EVG_BUILD_TESTS "Build the test suite" ON)
 option(EVG_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
 
 include(cmake/warnings.cmake)
+include(cmake/sanitizers.cmake)
 if(EVG_BUILD_BENCHMARKS)
   # Modules add their own bench/ targets (bench_<module>) when this is on.
   find_package(benchmark REQUIRED)
@@ -32,6 +33,9 @@ add_subdirectory(training)
 add_subdirectory(apps)
 if(EVG_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(EVG_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 evg_write_dependencies(${PROJECT_BINARY_DIR}/evg_dependencies.tsv evgrid)

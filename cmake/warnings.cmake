@@ -1,7 +1,9 @@
 # One warnings target that every evgrid target links privately.
 add_library(evg_warnings INTERFACE)
 add_library(evg::warnings ALIAS evg_warnings)
-target_compile_options(evg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+# -Wshadow=local is GCC's; clang (the fuzzing build) has no such option.
+target_compile_options(evg_warnings INTERFACE -Wall -Wextra -Wpedantic
+                                               $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
                                                -Wno-unused-parameter)
 # Release builds favour speed on the CI's x86-64 cores without tying binaries to one CPU.
 set(EVG_OPT_FLAGS -O3 -fno-math-errno)
