@@ -3,5 +3,5 @@ evg_test(core_tests
   LIBS evg::core evg::test_support)
 evg_test(io_tests
   SOURCES grid_io_test.cpp dataset_io_test.cpp image_io_test.cpp calibration_io_test.cpp
-          ranges_io_roundtrip_test.cpp
+          ranges_io_roundtrip_test.cpp fuzz_regressions_test.cpp
   LIBS evg::io evg::test_support)

@@ -64,6 +64,16 @@ Header read_header(std::ifstream& in, const std::string& path, const char* magic
   return h;
 }
 
+/// Bytes from the read position to the end of the file: a header's count is checked against
+/// them before anything is allocated for it (a small file may claim 2^31 cells).
+std::uint64_t bytes_left(std::ifstream& in) {
+  const std::streampos here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streampos end = in.tellg();
+  in.seekg(here);
+  return end > here ? std::uint64_t(end - here) : 0;
+}
+
 void read_payload(std::ifstream& in, const std::string& path, void* dst, std::size_t bytes) {
   if (!in.read(static_cast<char*>(dst), std::streamsize(bytes)))
     throw IoError(path, "truncated: payload shorter than the header says");
@@ -91,6 +101,8 @@ DenseGrid<T> read_dense(const std::string& path, GridDType want) {
                             std::to_string(std::uint32_t(want)) + " was expected");
   const GridSpec s = spec_of(h, path);
   if (h.count != s.cell_count()) throw IoError(path, "cell count does not match the dimensions");
+  if (bytes_left(in) < s.cell_count() * sizeof(T))
+    throw IoError(path, "truncated: payload shorter than the header says");
   DenseGrid<T> g(s);
   read_payload(in, path, g.data(), g.size() * sizeof(T));
   return g;
@@ -156,6 +168,8 @@ SparseColours read_colours(const std::string& path) {
   c.spec = spec_of(h, path);
   if (h.dtype != 1 && h.dtype != 2) throw IoError(path, "unknown colour kind");
   if (h.count > c.spec.cell_count()) throw IoError(path, "more colours than cells");
+  const std::uint64_t bytes_per_colour = h.dtype == 2 ? 11 : 7;  // index, RGB, variance
+  if (bytes_left(in) < h.count * bytes_per_colour) throw IoError(path, "truncated colour payload");
   c.cells.resize(h.count);
   c.rgb.resize(h.count);
   if (!in.read(reinterpret_cast<char*>(c.cells.data()), std::streamsize(h.count * 4)) ||
