@@ -57,6 +57,10 @@ TEST(FuzzRegressions, GridAndColourFilesAreRefusedWithoutAllocatingTheirClaim) {
   });
 }
 
+TEST(FuzzRegressions, RangesFilesAreRefusedWithoutAllocatingTheirClaim) {
+  each_found_input("ranges",
+                   [](const std::string& file) { expect_refused_naming_it(file, read_ranges); });
+}
 
 
 

@@ -53,23 +53,31 @@ class Writer {
 
 class Reader {
  public:
-  Reader(std::ifstream& in, std::string path) : in_(in), path_(std::move(path)) {}
+  /// `size`: the file's length, against which every count is checked before it is allocated.
+  Reader(std::ifstream& in, std::string path, std::uint64_t size, std::uint64_t offset)
+      : in_(in), path_(std::move(path)), left_(size > offset ? size - offset : 0) {}
   template <class T>
   T get() {
     T v;
-    if (!in_.read(reinterpret_cast<char*>(&v), sizeof(T)))
+    if (left_ < sizeof(T) || !in_.read(reinterpret_cast<char*>(&v), sizeof(T)))
       throw IoError(path_, "truncated ranges file");
+    left_ -= sizeof(T);
     return v;
   }
-  std::uint32_t count(const char* what) {
+  /// A count of items that take at least `bytes_each` bytes of the file each.
+  std::uint32_t count(const char* what, std::uint64_t bytes_each) {
     const auto n = get<std::uint32_t>();
     if (n > kMaxCount) throw IoError(path_, std::string("corrupt ranges file: bad ") + what);
+    if (n * bytes_each > left_)
+      throw IoError(path_, std::string("truncated ranges file: the ") + what + " " +
+                               std::to_string(n) + " needs more bytes than are left");
     return n;
   }
   std::string get_string() {
-    std::string s(count("string length"), '\0');
+    std::string s(count("string length", 1), '\0');
     if (!in_.read(s.data(), std::streamsize(s.size())))
       throw IoError(path_, "truncated ranges file");
+    left_ -= s.size();
     return s;
   }
   const std::string& path() const { return path_; }
@@ -77,6 +85,7 @@ class Reader {
  private:
   std::ifstream& in_;
   std::string path_;
+  std::uint64_t left_;  ///< bytes of the file not read yet
 };
 
 void write_feature(Writer& w, const RangedFeature& f, double max_range_m) {
@@ -90,6 +99,9 @@ void write_feature(Writer& w, const RangedFeature& f, double max_range_m) {
   for (float c : f.costs) w.put(to_bfloat16(c));
 }
 
+/// A feature's fixed part: camera, pixel, origin, direction, best index, hypothesis count.
+constexpr std::uint64_t kFeatureBytes = 4 + 2 * 4 + 6 * 8 + 4 + 4;
+
 RangedFeature read_feature(Reader& r, double max_range_m) {
   RangedFeature f;
   f.camera = r.get<std::int32_t>();
@@ -98,7 +110,7 @@ RangedFeature read_feature(Reader& r, double max_range_m) {
   for (int k = 0; k < 3; ++k) f.origin_world[k] = r.get<double>();
   for (int k = 0; k < 3; ++k) f.direction_world[k] = r.get<double>();
   f.best = r.get<std::int32_t>();
-  const std::uint32_t n = r.count("hypothesis count");
+  const std::uint32_t n = r.count("hypothesis count", 4);  // a range and a cost, 2 bytes each
   if (f.best < -1 || f.best >= std::int64_t(n))
     throw IoError(r.path(), "corrupt ranges file: best index out of range");
   f.ranges.resize(n);
@@ -152,12 +164,14 @@ void write_ranges(const std::string& path, const RangesFile& file) {
 }
 
 RangesFile read_ranges(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw IoError(path, "cannot open ranges file");
+  const std::uint64_t size = std::uint64_t(in.tellg());
+  in.seekg(0);
   char magic[8];
   if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0)
     throw IoError(path, "not an evgrid ranges file (bad magic)");
-  Reader r(in, path);
+  Reader r(in, path, size, 8);
   const auto version = r.get<std::uint32_t>();
   if (version != 1 && version != kRangesFormatVersion)
     throw IoError(path, "ranges format version " + std::to_string(version) +
@@ -165,7 +179,7 @@ RangesFile read_ranges(const std::string& path) {
                             std::to_string(kRangesFormatVersion) + ")");
   RangesFile file;
   file.dataset = r.get_string();
-  file.cameras.resize(r.count("camera count"));
+  file.cameras.resize(r.count("camera count", 4));
   for (int& c : file.cameras) c = r.get<std::int32_t>();
   file.max_range_m = r.get<double>();
   if (!(file.max_range_m > 0 && file.max_range_m < 1000))
@@ -174,10 +188,10 @@ RangesFile read_ranges(const std::string& path) {
     const std::string rig = r.get_string();
     if (!rig.empty()) file.rig = io::rig_from_json_text(rig, path);
   }
-  file.views.resize(r.count("view count"));
+  file.views.resize(r.count("view count", 8));  // an id's length and a feature count
   for (ViewRanges& v : file.views) {
     v.view_id = r.get_string();
-    v.features.resize(r.count("feature count"));
+    v.features.resize(r.count("feature count", kFeatureBytes));
     for (RangedFeature& f : v.features) f = read_feature(r, file.max_range_m);
   }
   if (in.peek() != std::char_traits<char>::eof())
