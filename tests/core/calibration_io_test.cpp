@@ -82,5 +82,29 @@ TEST(CalibrationIo, BadFilesNameTheFileAndKey) {
   }
 }
 
+// Found while fuzzing (docs/reliability.md): a whole-number key holding 1e300 was converted to
+// int by nlohmann (undefined behaviour); now every whole-number key is range-checked.
+TEST(CalibrationIo, AWholeNumberKeyOutOfRangeOrFractionalIsRefusedNamingIt) {
+  test::TempDir dir;
+  write_calibration(dir.file("c.json"), sample());
+  std::ifstream in(dir.file("c.json"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const std::string value : {"1e300", "-1e300", "640.5", "4294967936", "\"640\""}) {
+    std::string edited = text;
+    const auto at = edited.find("\"width\"");
+    ASSERT_NE(at, std::string::npos);
+    const auto colon = edited.find(':', at);
+    const auto end = edited.find_first_not_of(" 0123456789", colon + 1);
+    edited.replace(colon + 1, end - colon - 1, " " + value);
+    write_text(dir.file("bad.json"), edited);
+    try {
+      (void)read_calibration(dir.file("bad.json"));
+      ADD_FAILURE() << "width " << value << " was read";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), "rig.cameras[0].model.width") << value << ": " << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace evg::io

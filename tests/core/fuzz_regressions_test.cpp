@@ -62,7 +62,21 @@ TEST(FuzzRegressions, RangesFilesAreRefusedWithoutAllocatingTheirClaim) {
                    [](const std::string& file) { expect_refused_naming_it(file, read_ranges); });
 }
 
+TEST(FuzzRegressions, CalibrationFilesAreRefusedNamingThem) {
+  each_found_input("calibration", [](const std::string& file) {
+    expect_refused_naming_it(file, read_calibration);
+  });
+}
 
+TEST(FuzzRegressions, DataSetFilesAreRefusedNamingThem) {
+  // read_dataset() takes the data set's folder: each found dataset.json is copied into one.
+  each_found_input("dataset", [](const std::string& file) {
+    const test::TempDir dir;
+    std::filesystem::copy_file(file, dir.file("dataset.json"));
+    expect_refused_naming_it(dir.file("dataset.json"),
+                             [&](const std::string&) { return read_dataset(dir.path()); });
+  });
+}
 
 }  // namespace
 }  // namespace evg::io

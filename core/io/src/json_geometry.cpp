@@ -1,17 +1,72 @@
 #include "json_geometry.hpp"
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
 #include "evg/core/error.hpp"
 
 namespace evg::io::detail {
+
+namespace {
+
+template <class T>
+struct IsIntegerVector : std::false_type {};
+template <class T>
+struct IsIntegerVector<std::vector<T>> : std::is_integral<T> {};
+
+/// A JSON number as the integer type T, refused unless it is a whole number T holds:
+/// nlohmann's own conversion of, say, 1e300 to int is undefined behaviour.
+template <class T>
+T whole_number(const json& v, const std::string& file, const std::string& path) {
+  using Limits = std::numeric_limits<T>;
+  const std::string range = "must be a whole number in [" + std::to_string(Limits::min()) + ", " +
+                            std::to_string(Limits::max()) + "]";
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<std::uint64_t>();
+    if (u > std::uint64_t(Limits::max())) throw InputError(file, 0, path, range);
+    return T(u);
+  }
+  if (v.is_number_integer()) {
+    const auto i = v.get<std::int64_t>();
+    if (i < 0 && !Limits::is_signed) throw InputError(file, 0, path, range);
+    if (Limits::is_signed && (i < std::int64_t(Limits::min()) || i > std::int64_t(Limits::max())))
+      throw InputError(file, 0, path, range);
+    return T(i);
+  }
+  if (v.is_number_float()) {
+    const double d = v.get<double>();
+    // max() + 1 is a power of two, exact as a double, unlike max() itself for 64 bits.
+    if (!(d >= double(Limits::min()) && d < double(Limits::max()) + 1.0 && d == std::trunc(d)))
+      throw InputError(file, 0, path, range);
+    return T(d);
+  }
+  throw InputError(file, 0, path, "wrong type: " + range + ", got " + v.type_name());
+}
+
+}  // namespace
 
 template <class T>
 T get(const json& j, const char* key, const std::string& file, const std::string& where) {
   const std::string path = where.empty() ? key : where + "." + key;
   if (!j.is_object() || !j.contains(key)) throw InputError(file, 0, path, "missing");
-  try {
-    return j.at(key).get<T>();
-  } catch (const json::exception& e) {
-    throw InputError(file, 0, path, std::string("wrong type: ") + e.what());
+  const json& v = j.at(key);
+  if constexpr (std::is_integral_v<T>) {
+    return whole_number<T>(v, file, path);
+  } else if constexpr (IsIntegerVector<T>::value) {
+    if (!v.is_array()) throw InputError(file, 0, path, "wrong type: must be an array");
+    T out;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      out.push_back(
+          whole_number<typename T::value_type>(v[i], file, path + "[" + std::to_string(i) + "]"));
+    return out;
+  } else {
+    try {
+      return v.get<T>();
+    } catch (const json::exception& e) {
+      throw InputError(file, 0, path, std::string("wrong type: ") + e.what());
+    }
   }
 }
 template double get<double>(const json&, const char*, const std::string&, const std::string&);
