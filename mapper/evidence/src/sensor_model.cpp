@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -94,10 +95,15 @@ SensorModel sensor_model_from_json(const std::string& text, const std::string& f
     throw InputError(file, 0, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(file, 1, "", "must be a JSON object");
-  if (j.value("format", std::string()) != kFormat)
+  // Types are checked before any value is taken: json::value() throws a type error for a
+  // format that is no string, and converting 1e300 to an int is undefined behaviour.
+  const auto format = j.find("format");
+  if (format == j.end() || !format->is_string() || format->get<std::string>() != kFormat)
     throw InputError(file, line_of_key(text, "format"), "format",
                      std::string("must be '") + kFormat + "'");
-  if (j.value("version", 0) != kVersion)
+  const auto version = j.find("version");
+  if (version == j.end() || !version->is_number_integer() ||
+      version->get<std::int64_t>() != kVersion)
     throw InputError(file, line_of_key(text, "version"), "version",
                      "must be " + std::to_string(kVersion));
   SensorModel model;
@@ -105,8 +111,11 @@ SensorModel sensor_model_from_json(const std::string& text, const std::string& f
     const int line = line_of_key(text, key);
     if (key == "format" || key == "version") continue;
     if (key == "histogram_bins") {
-      if (!value.is_number_integer()) throw InputError(file, line, key, "must be an integer");
-      model.histogram_bins = value.get<int>();
+      // Range-checked as 64 bits: 2^32 + 10 must not pass as 10.
+      if (!value.is_number_integer() || value.get<std::int64_t>() < 2 ||
+          value.get<std::int64_t>() > 1024)
+        throw InputError(file, line, key, "must be an integer in [2, 1024]");
+      model.histogram_bins = int(value.get<std::int64_t>());
       continue;
     }
     const auto& params = sensor_parameters();

@@ -4,6 +4,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/evidence/sensor_model.hpp"
+#include "evg/test/fuzz_regressions.hpp"
 #include "evg/test/temp_dir.hpp"
 
 namespace evg::mapper {
@@ -67,6 +68,35 @@ TEST(SensorModelJson, WrongFormatVersionOrSyntaxIsAnError) {
   EXPECT_THROW((void)sensor_model_from_json(
                    R"({"format": "evgrid-sensor-model", "version": 1, "histogram_bins": 2.5})"),
                InputError);
+}
+
+// Found while fuzzing (docs/reliability.md): a format that is no string threw nlohmann's type
+// error (exit 70), a version of 1e300 was converted to int (undefined behaviour), and
+// 2^32 + 10 histogram bins passed as 10.
+TEST(SensorModelJson, MistypedFormatVersionAndBinsAreInputErrorsNamingTheKey) {
+  const auto key_of = [](const std::string& text) {
+    try {
+      (void)sensor_model_from_json(text, "m.json");
+    } catch (const InputError& e) {
+      return e.key();
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(key_of(R"({"format": 5, "version": 1})"), "format");
+  EXPECT_EQ(key_of(R"({"format": "evgrid-sensor-model", "version": 1e300})"), "version");
+  EXPECT_EQ(key_of(R"({"format": "evgrid-sensor-model", "version": "1"})"), "version");
+  EXPECT_EQ(
+      key_of(R"({"format": "evgrid-sensor-model", "version": 1, "histogram_bins": 4294967306})"),
+      "histogram_bins");
+}
+
+TEST(SensorModelJson, FuzzFoundModelsAreRefusedNamingTheFile) {
+  const auto files = test::fuzz_regressions("model");
+  ASSERT_FALSE(files.empty());
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    test::expect_refused_naming_it(file, load_sensor_model);
+  }
 }
 
 TEST(SensorModelJson, MissingFileIsAnIoError) {
