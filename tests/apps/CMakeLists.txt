@@ -7,3 +7,25 @@ foreach(test ${EVG_TESTS_ADDED})
   add_dependencies(${test} evgrid)
 endforeach()
 target_link_libraries(apps_register_cli_test PRIVATE nlohmann_json::nlohmann_json)
+
+# docs/reliability.md's table of bad inputs and faults: one test per row of bad_inputs.cases
+# (BadInputs.<Id>), each after one shared fixture (a quick data set and files made from it).
+set(bad_inputs_dir ${CMAKE_CURRENT_BINARY_DIR}/bad-inputs)
+set(bad_inputs_env EVG_BIN=$<TARGET_FILE:evgrid>)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.cases)
+# Only the ids are taken from the file: its shell commands hold ';' and unbalanced '[', which
+# a CMake list would split or join.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.cases bad_input_text)
+string(REGEX MATCHALL "\n[A-Za-z]+[|][0-9]" bad_input_rows "\n${bad_input_text}")
+add_test(NAME BadInputs.Fixture
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.sh fixture ${bad_inputs_dir})
+set_tests_properties(BadInputs.Fixture PROPERTIES FIXTURES_SETUP bad_inputs
+                     ENVIRONMENT "${bad_inputs_env}" TIMEOUT 900)
+foreach(row ${bad_input_rows})
+  string(REGEX MATCH "[A-Za-z]+" id "${row}")
+  add_test(NAME BadInputs.${id}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.sh check ${bad_inputs_dir} ${id})
+  set_tests_properties(BadInputs.${id} PROPERTIES FIXTURES_REQUIRED bad_inputs
+                       ENVIRONMENT "${bad_inputs_env}" TIMEOUT 300)
+endforeach()
