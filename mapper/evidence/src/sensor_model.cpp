@@ -107,7 +107,10 @@ SensorModel sensor_model_from_json(const std::string& text, const std::string& f
     throw InputError(file, line_of_key(text, "version"), "version",
                      "must be " + std::to_string(kVersion));
   SensorModel model;
-  for (const auto& [key, value] : j.items()) {
+  for (const auto& item : j.items()) {
+    // Named references, not a structured binding: C++17 lambdas (clang) cannot capture those.
+    const std::string& key = item.key();
+    const json& value = item.value();
     const int line = line_of_key(text, key);
     if (key == "format" || key == "version") continue;
     if (key == "histogram_bins") {
