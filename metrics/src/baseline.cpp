@@ -79,7 +79,7 @@ json read_baseline(const std::string& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error; out_of_range for 1e999
     throw IoError(path, std::string("the baseline is not valid JSON: ") + e.what());
   }
   if (!j.is_object() || j.value("format", "") != kScoreFormat)

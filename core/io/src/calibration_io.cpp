@@ -19,7 +19,7 @@ json parse_file(const std::string& path) {
   if (!in) throw IoError(path, "cannot open calibration file");
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error; out_of_range for 1e999
     throw IoError(path, std::string("not valid JSON: ") + e.what());
   }
 }
@@ -84,7 +84,7 @@ Rig rig_from_json_text(const std::string& text, const std::string& file) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error; out_of_range for 1e999
     throw IoError(file, std::string("rig is not valid JSON: ") + e.what());
   }
   return detail::rig_from_json(j, file, "rig");

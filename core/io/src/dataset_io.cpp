@@ -19,7 +19,7 @@ json load_json(const std::string& file) {
   if (!in) throw IoError(file, "cannot open (is this a data set directory?)");
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error; out_of_range for 1e999
     throw IoError(file, std::string("not valid JSON: ") + e.what());
   }
 }

@@ -91,7 +91,7 @@ SensorModel sensor_model_from_json(const std::string& text, const std::string& f
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error; out_of_range for 1e999
     throw InputError(file, 0, "", std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(file, 1, "", "must be a JSON object");

@@ -81,7 +81,7 @@ std::vector<LearnEvaluation> read_learn_checkpoint(const std::string& path,
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error; out_of_range for 1e999
     throw IoError(path, std::string("corrupt checkpoint: ") + e.what());
   }
   if (!j.is_object() || j.value("format", "") != kFormat)
