@@ -171,12 +171,14 @@ void write_ranges(const std::string& path, const RangesFile& file) {
 }
 
 RangesFile read_ranges(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw IoError(path, "cannot open ranges file");
+  const std::uint64_t size = std::uint64_t(in.tellg());
+  in.seekg(0);
   char magic[8];
   if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0)
     throw IoError(path, "not an evgrid ranges file (bad magic)");
-  Reader r(in, path, file_size_of(path) - 8);
+  Reader r(in, path, size - 8);  // the magic was read whole: size >= 8
   const auto version = r.get<std::uint32_t>();
   if (version != 1 && version != kRangesFormatVersion)
     throw IoError(path, "ranges format version " + std::to_string(version) +
