@@ -8,6 +8,7 @@
 
 #include "command.hpp"
 #include "evg/core/error.hpp"
+#include "evg/io/staged_output.hpp"
 #include "evg/viewer/viewer.hpp"
 #include "output_guard.hpp"
 #include "static_server.hpp"
@@ -62,6 +63,9 @@ void run_view(ViewArgs a) {
                 a.export_dir.c_str());
     return;
   }
+  // The served page is scratch, not an output: it must be on disk before the server starts,
+  // not when the command ends.
+  const io::ImmediateWrites page_now;
   ScratchDir scratch;
   const std::string page = scratch.path + "/page";
   a.options.copy_images = false;  // served from the data set instead

@@ -74,10 +74,14 @@ void check_payload_size(const std::string& path, std::uint64_t count, std::uint6
   const std::uint64_t file_bytes = file_size_of(path);
   const std::uint64_t after_header = file_bytes < sizeof(Header) ? 0 : file_bytes - sizeof(Header);
   check_count_fits_file(path, "cells", count, bytes_each, after_header);
-  if (after_header != expected_total)
-    throw IoError(path, "truncated or padded: the header says " + std::to_string(count) +
-                            " cells (" + describe_bytes(expected_total) + ") but the file holds " +
-                            describe_bytes(after_header) + " after its header");
+  if (after_header > expected_total)
+    throw IoError(path, std::to_string(after_header - expected_total) +
+                            " trailing bytes after the " + std::to_string(count) +
+                            " cells the header says");
+  if (after_header < expected_total)
+    throw IoError(path, "truncated: the header says " + std::to_string(count) + " cells (" +
+                            std::to_string(expected_total) + " bytes) but the file holds " +
+                            std::to_string(after_header) + " bytes after its header");
   check_fits_in_memory(path, "cells", expected_total);
 }
 

@@ -8,8 +8,10 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <mutex>
 #include <random>
+#include <string>
 
 #include "evg/core/error.hpp"
 
@@ -45,10 +47,21 @@ std::string run_tag() {
   return buf;
 }
 
+/// A killed run whose parent died too stays a zombie until something reaps it, and kill(pid, 0)
+/// answers for zombies: /proc says whether the process is one (state Z or X).
+bool zombie(long pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  if (!std::getline(stat, text)) return false;
+  const auto paren = text.rfind(')');  // the command name may hold spaces and parentheses
+  return paren != std::string::npos && paren + 2 < text.size() &&
+         (text[paren + 2] == 'Z' || text[paren + 2] == 'X');
+}
+
 bool process_alive(long pid) {
   if (pid < 0) return true;  // unparsable: never ours to remove
   if (pid == static_cast<long>(::getpid())) return true;
-  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+  return (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM) && !zombie(pid);
 }
 
 /// The pid in `name` after `prefix` when `name` is `prefix<pid>-<hex>[...]`, else -1.
