@@ -10,5 +10,7 @@ evg_module(physics
 if(EVG_BUILD_BENCHMARKS)
   add_executable(bench_physics bench/physics_bench.cpp)
   target_link_libraries(bench_physics PRIVATE evg::warnings evg::physics benchmark::benchmark_main)
+  # The tests' meshes of known geometry (physics_scenes.hpp), not a copy of them.
+  target_include_directories(bench_physics PRIVATE ${PROJECT_SOURCE_DIR}/tests/physics)
   set_target_properties(bench_physics PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()

@@ -8,6 +8,7 @@
 
 #include "evg/physics/robot_path.hpp"
 #include "evg/physics/settle.hpp"
+#include "physics_scenes.hpp"
 
 namespace {
 
@@ -16,21 +17,7 @@ using evg::Vec3;
 using evg::physics::Body;
 using evg::physics::ConvexPart;
 using evg::physics::StaticMesh;
-
-StaticMesh box_mesh(const std::string& name, const Vec3& lo, const Vec3& hi) {
-  StaticMesh m;
-  m.name = name;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back(float(i & 1 ? hi.x() : lo.x()), float(i & 2 ? hi.y() : lo.y()),
-                            float(i & 4 ? hi.z() : lo.z()));
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    m.triangles.emplace_back(f[0], f[1], f[2]);
-    m.triangles.emplace_back(f[0], f[2], f[3]);
-  }
-  return m;
-}
+using evg::physics::testing::box_mesh;
 
 /// A 6 m x 6 m room: floor slab (top z = 0) and four walls 2.5 m high.
 std::vector<StaticMesh> room() {

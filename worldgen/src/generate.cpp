@@ -21,8 +21,9 @@ using namespace detail;
 
 constexpr int kMaxAttempts = 40;
 constexpr double kMaxExtent = 14.0;
-constexpr const char* kAssetFiles[] = {"bench.obj", "bench.mtl", "bench.png", "bin.ply",
-                                       "poster.obj", "poster.mtl", "poster.png"};  // [m]: keeps the 2 cm grid under ~70 million cells
+constexpr const char* kAssetFiles[] = {
+    "bench.obj",  "bench.mtl",  "bench.png", "bin.ply",
+    "poster.obj", "poster.mtl", "poster.png"};  // [m]: keeps the 2 cm grid under ~70 million cells
 
 double path_length(const std::vector<Vec2>& path) {
   double l = 0.0;
@@ -91,15 +92,17 @@ Style parse_style(const std::string& name) {
   if (name == "corridor") return Style::kCorridor;
   if (name == "office") return Style::kOffice;
   if (name == "loop") return Style::kLoop;
-  throw InputError("generate", 0, "style",
-                   "expected corridor, office or loop, got '" + name + "'");
+  throw InputError("generate", 0, "style", "expected corridor, office or loop, got '" + name + "'");
 }
 
 const char* style_name(Style style) {
   switch (style) {
-    case Style::kCorridor: return "corridor";
-    case Style::kOffice: return "office";
-    case Style::kLoop: return "loop";
+    case Style::kCorridor:
+      return "corridor";
+    case Style::kOffice:
+      return "office";
+    case Style::kLoop:
+      return "loop";
   }
   return "?";
 }
@@ -143,11 +146,12 @@ GeneratedWorld generate_world(const GenerateOptions& options, const std::string&
     world.attempts = attempt + 1;
     world.path_length_m = path_length(layout.path);
     SceneText head;
-    head.name = std::string("generated_") + style_name(options.style) + "_" +
-                std::to_string(options.seed);
+    head.name =
+        std::string("generated_") + style_name(options.style) + "_" + std::to_string(options.seed);
     head.comment = std::string("A generated ") + style_name(options.style) + " world, seed " +
                    std::to_string(options.seed) + " (docs/worlds.md).";
-    head.spacing_m = std::max(0.3, std::ceil(world.path_length_m / (options.max_stops - 1) / 0.01) * 0.01);
+    head.spacing_m =
+        std::max(0.3, std::ceil(world.path_length_m / (options.max_stops - 1) / 0.01) * 0.01);
     head.robot_radius_m = robot.radius_m;
     head.robot_height_m = robot.height_m;
     head.overhead = overhead_poses(layout, raster, options.style);
@@ -160,7 +164,9 @@ GeneratedWorld generate_world(const GenerateOptions& options, const std::string&
     if (physics::first_path_collision(sim::static_meshes(scene.world), robot, positions)) continue;
 
     std::vector<ClutterItem> clutter;
+    bool checked = true;  // `scene` is the scene of `clutter`, loaded and its path clear
     if (options.clutter) {
+      checked = false;
       Rng clutter_rng = rng.fork(13);
       clutter = draw_clutter(layout, raster, structure, clutter_rng, robot.radius_m);
       const std::vector<physics::StaticMesh> statics = sim::static_meshes(scene.world);
@@ -175,9 +181,11 @@ GeneratedWorld generate_world(const GenerateOptions& options, const std::string&
         world.settle_steps = settled.steps;
         world.max_penetration_m = settled.max_penetration_m;
         write_and_load(work_dir, scene_text(head, layout, structure, rested, palette), &scene);
-        const auto hit = physics::first_path_collision(sim::static_meshes(scene.world), robot, positions);
+        const auto hit =
+            physics::first_path_collision(sim::static_meshes(scene.world), robot, positions);
         if (!hit) {
           clutter = rested;
+          checked = true;
           break;
         }
         const std::string body = hit->object.substr(0, hit->object.find('/'));
@@ -189,10 +197,11 @@ GeneratedWorld generate_world(const GenerateOptions& options, const std::string&
       }
     }
     world.scene_text = scene_text(head, layout, structure, clutter, palette);
-    write_and_load(work_dir, world.scene_text, &scene);
-    if (physics::first_path_collision(sim::static_meshes(scene.world), robot,
-                                      robot_positions(scene, layout.path)))
-      continue;  // six rounds did not clear it: draw another layout
+    if (!checked) {  // the last round took a body out: check what is left once more
+      write_and_load(work_dir, world.scene_text, &scene);
+      if (physics::first_path_collision(sim::static_meshes(scene.world), robot, positions))
+        continue;  // six rounds did not clear it: draw another layout
+    }
     std::filesystem::remove(std::filesystem::path(work_dir) / "check.scene");
     world.zones = int(layout.zones.size());
     world.rooms = layout.rooms;
@@ -201,7 +210,8 @@ GeneratedWorld generate_world(const GenerateOptions& options, const std::string&
       if (w.feature.kind == WallFeature::Kind::kPoster &&
           std::find(world.asset_files.begin(), world.asset_files.end(), "poster.obj") ==
               world.asset_files.end())
-        world.asset_files.insert(world.asset_files.end(), {"poster.obj", "poster.mtl", "poster.png"});
+        world.asset_files.insert(world.asset_files.end(),
+                                 {"poster.obj", "poster.mtl", "poster.png"});
     }
     world.pillars = int(structure.pillars.size());
     world.lights = int(structure.lights.size());
