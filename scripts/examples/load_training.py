@@ -4,8 +4,10 @@
   scripts/examples/load_training.py EXPORT_DIR [PAIR [VIEW]]
 
 Loads im0.png, im1.png, disp0.pfm (Middlebury/SceneFlow PFM), depth0_mm.png (16-bit, ROS REP
-118) and calib.txt, prints their shapes and, at a few pixels, the disparity next to f * B / Z
-computed from the millimetre depth PNG. PNG decoding uses the standard library's zlib.
+118), instance0.png (16-bit instance ids, named in the export's README) and calib.txt, prints
+their shapes and, at a few pixels, the disparity next to f * B / Z computed from the
+millimetre depth PNG and the object the pixel sees. PNG decoding uses the standard library's
+zlib.
 """
 import os
 import struct
@@ -106,6 +108,21 @@ def read_calib(path):
     return calib
 
 
+def read_instance_names(readme_path):
+    """The README's 'INSTANCE IDS' list: id -> scene object name (0 = nothing hit)."""
+    names, inside = {0: '(nothing)'}, False
+    with open(readme_path) as f:
+        for line in f:
+            if line.startswith('INSTANCE IDS'):
+                inside = True
+            elif inside and line.startswith('  '):
+                key, name = line.split(None, 1)
+                names[int(key)] = name.strip()
+            elif inside:
+                break
+    return names
+
+
 def main():
     if len(sys.argv) < 2:
         print(__doc__)
@@ -120,10 +137,19 @@ def main():
     disp = read_pfm(os.path.join(d, 'disp0.pfm'))
     depth_mm = read_png(os.path.join(d, 'depth0_mm.png'))
     calib = read_calib(os.path.join(d, 'calib.txt'))
+    instance_path = os.path.join(d, 'instance0.png')
+    instance = read_png(instance_path) if os.path.exists(instance_path) else None
+    names = read_instance_names(os.path.join(root, 'README'))
     f, baseline_m, doffs = calib['cam0'][0, 0], calib['baseline'] / 1000.0, calib['doffs']
     print(f'pair {pair}, view {view} of {len(views)} views; pairs: {", ".join(pairs)}')
     print(f'im0 {im0.shape} {im0.dtype}, im1 {im1.shape} {im1.dtype}, '
           f'disp0 {disp.shape} {disp.dtype}, depth0_mm {depth_mm.shape} {depth_mm.dtype}')
+    if instance is not None:
+        ids = np.unique(instance)
+        print(f'instance0 {instance.shape} {instance.dtype}: {len(ids[ids > 0])} objects in view, '
+              f'{len(names) - 1} in the world')
+    else:
+        print('instance0.png: not in this export (a schema 1 data set)')
     print(f'calib: f = {f:.3f} px, cx = {calib["cam0"][0, 2]:.3f}, cy = {calib["cam0"][1, 2]:.3f}, '
           f'baseline = {calib["baseline"]:.3f} mm, doffs = {doffs:g}, '
           f'{int(calib["width"])} x {int(calib["height"])}, ndisp = {int(calib["ndisp"])}')
@@ -133,13 +159,14 @@ def main():
     both = valid & (depth_mm > 0)
     ys, xs = np.nonzero(both)
     picks = np.linspace(0, len(ys) - 1, 6).astype(int) if len(ys) else []
-    print('   x    y   disp0.pfm [px]   Z [mm]   f*B/Z [px]   difference [px]')
+    print('   x    y   disp0.pfm [px]   Z [mm]   f*B/Z [px]   difference [px]   object')
     for i in picks:
         y, x = ys[i], xs[i]
         z_m = depth_mm[y, x] / 1000.0
         fbz = f * baseline_m / z_m - doffs
+        obj = names.get(int(instance[y, x]), '?') if instance is not None else '-'
         print(f'{x:4d} {y:4d}   {disp[y, x]:14.4f}   {depth_mm[y, x]:6d}   {fbz:10.4f}   '
-              f'{disp[y, x] - fbz:+.4f}')
+              f'{disp[y, x] - fbz:+15.4f}   {obj}')
     z = depth_mm[both] / 1000.0
     diff = np.abs(disp[both] - (f * baseline_m / z - doffs))
     bound = f * baseline_m * 0.0005 / z ** 2  # half a millimetre of depth rounding

@@ -49,6 +49,7 @@ LinearImages allocate(const CameraModel& m, bool textured) {
   if (textured) out.textured = ImageF(m.width, m.height, 3);
   out.depth = ImageF(m.width, m.height, 1, 0.0f);
   out.material = ImageU8(m.width, m.height, 1, 255);
+  out.instance = ImageU16(m.width, m.height, 1, 0);
   return out;
 }
 
@@ -172,6 +173,7 @@ RenderedImages Renderer::render(const RenderCamera& camera,
                                          textured_noise_seed(camera.noise_seed));
   out.depth = std::move(linear.depth);
   out.material = std::move(linear.material);
+  out.instance = std::move(linear.instance);
   return out;
 }
 

@@ -15,6 +15,11 @@ void check_mesh(const World& world, std::size_t index) {
                      "index " + std::to_string(mesh.material) + " is not a material");
   if (mesh.material >= 255)
     throw InputError("world", 0, where + ".material", "material ids must be below 255");
+  if (mesh.object < -1 || mesh.object >= int(world.objects.size()))
+    throw InputError("world", 0, where + ".object",
+                     "index " + std::to_string(mesh.object) + " is not an object");
+  if (mesh.object >= 65535)  // instance images are 16-bit, object index + 1
+    throw InputError("world", 0, where + ".object", "object ids must be below 65535");
   const int n = int(mesh.vertices.size());
   for (const auto& tri : mesh.triangles)
     if (tri.minCoeff() < 0 || tri.maxCoeff() >= n)

@@ -48,6 +48,7 @@ struct SurfacePoint {
   Vec3f albedo;
   float depth = 0;  ///< z-depth [m]
   std::uint8_t material = 255;
+  std::uint16_t instance = 0;  ///< object index + 1, 0 = none
 };
 
 /// Light arriving from one emitter if nothing blocks it.

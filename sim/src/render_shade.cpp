@@ -80,6 +80,7 @@ SurfacePoint Shader::surface(const Vec3f& origin, const Vec3f& dir, float t, con
   if (s.normal.dot(dir) > 0) s.normal = -s.normal;
   s.depth = t * dir_z_camera;
   s.material = std::uint8_t(mesh.material);
+  s.instance = std::uint16_t(mesh.object + 1);
   Eigen::Vector2f uv = Eigen::Vector2f::Zero();
   if (!mesh.uvs.empty()) {
     const Eigen::Vector3i& tri = mesh.triangles[prim];

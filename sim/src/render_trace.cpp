@@ -41,6 +41,7 @@ void write_pixel(LinearImages& out, int x, int y, const SurfacePoint* s, const V
     textured = plain + s->albedo.cwiseProduct(projected);
     out.depth.at(x, y) = s->depth;
     out.material.at(x, y) = s->material;
+    out.instance.at(x, y) = s->instance;
   }
   for (int c = 0; c < 3; ++c) {
     out.plain.at(x, y, c) = plain[c];

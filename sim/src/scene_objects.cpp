@@ -31,9 +31,11 @@ int material_of(const MapReader& r, const World& world, const std::string& key =
   return index;
 }
 
+// The object a mesh belongs to is the scene object being parsed: the last one named.
 void add(Context& c, Mesh mesh, const std::string& name, int material) {
   mesh.name = name;
   mesh.material = material;
+  mesh.object = int(c.scene.world.objects.size()) - 1;
   c.scene.world.meshes.push_back(std::move(mesh));
 }
 
@@ -120,7 +122,8 @@ void parse_chair(const MapReader& r, Context& c, const std::string& name) {
   const int material = material_of(r, c.scene.world);
   const std::vector<BoxPart> parts = located(r, [&] { return chair_boxes(p); });
   Mesh chair;
-  for (const BoxPart& part : parts) append_mesh(chair, make_box(part.size, T_world_chair * part.T_solid_box));
+  for (const BoxPart& part : parts)
+    append_mesh(chair, make_box(part.size, T_world_chair * part.T_solid_box));
   add(c, std::move(chair), name, material);
 }
 
@@ -227,6 +230,7 @@ void parse_object(const MapReader& r, Context& c, std::size_t index) {
                        "' (floor, ceiling, wall, door, box, chair, pillar, plant or mesh)");
   const std::string name = r.text("name", type + std::to_string(index));
   if (!c.names.insert(name).second) r.fail("name", "object name '" + name + "' is used twice");
+  c.scene.world.objects.push_back(name);
   it->second(r, c, name);
 }
 

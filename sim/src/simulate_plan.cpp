@@ -19,6 +19,7 @@ void add_paths(const Rig& rig, const PlannedView& v, io::ViewRecord& record, io:
     record.plain.push_back("images/" + stem + "_plain.png");
     truth.depth.push_back("truth/" + stem + "_depth.exr");
     truth.material.push_back("truth/" + stem + "_material.png");
+    truth.instance.push_back("truth/" + stem + "_instance.png");
   }
 }
 
@@ -60,6 +61,7 @@ RunPlan make_plan(const Scene& scene, const SimulateOptions& options) {
   t.calibration_residual_px = plan.calibration.max_residual_px;
   t.pose_noise = options.pose_noise;
   t.material_names = material_names(scene.world);
+  t.instance_names = scene.world.objects;
   t.occupancy = "truth/occupancy.evg";
   t.albedo = "truth/albedo.evc";
   for (std::size_t i = 0; i < plan.views.size(); ++i) {

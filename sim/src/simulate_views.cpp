@@ -83,6 +83,7 @@ ImageU8 render_view(const Renderer& renderer, const RunPlan& plan, std::size_t v
     image_done();
     io::write_exr(root + "/" + truth.depth[c], r.depth);
     io::write_png(root + "/" + truth.material[c], r.material);
+    io::write_png16(root + "/" + truth.instance[c], r.instance);
     ObservedParams marking;  // rays that hit nothing see across the whole grid
     marking.max_range_m = (scene.grid.max_corner() - scene.grid.origin).norm();
     (void)mark_observed(observed, cam.model, rc.T_world_camera, r.depth, marking);

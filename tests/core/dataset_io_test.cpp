@@ -62,14 +62,83 @@ TEST(DatasetIo, TruthRoundTrips) {
   t.cameras[2].gamma = Vec3(1.1, 0.9, 1.2);
   t.pose_noise.jitter_m = 0.01;
   t.material_names = {"carpet", "door"};
-  t.views.push_back({"v000", make_pose(Vec3(1, 1, 1), 1), {"d0.exr"}, {"m0.png"}});
+  t.instance_names = {"floor", "door1", "plant3"};
+  t.views.push_back({"v000",
+                     make_pose(Vec3(1, 1, 1), 1),
+                     {"d0.exr", "d1.exr", "d2.exr"},
+                     {"m0.png", "m1.png", "m2.png"},
+                     {"i0.png", "i1.png", "i2.png"}});
   t.occupancy = "truth/occupancy.evg";
   write_truth(tmp.path(), t);
   const DatasetTruth r = read_truth(tmp.path());
   EXPECT_TRUE(r.cameras[2].gamma.isApprox(t.cameras[2].gamma));
   EXPECT_DOUBLE_EQ(r.pose_noise.jitter_m, 0.01);
   EXPECT_EQ(r.material_names, t.material_names);
+  EXPECT_EQ(r.instance_names, t.instance_names);
   EXPECT_EQ(r.views[0].depth[0], "d0.exr");
+  EXPECT_EQ(r.views[0].instance, t.views[0].instance);
+}
+
+/// truth.json of sample()-like truth, written and then edited as JSON by `edit`.
+template <class Edit>
+std::string truth_edited(const test::TempDir& tmp, Edit edit) {
+  std::filesystem::create_directories(tmp.file("truth"));
+  DatasetTruth t;
+  t.rig = make_equilateral_rig({});
+  t.cameras.resize(3);
+  t.instance_names = {"wall"};
+  t.views.push_back({"v000",
+                     Pose::Identity(),
+                     {"d0.exr", "d1.exr", "d2.exr"},
+                     {"m0.png", "m1.png", "m2.png"},
+                     {"i0.png", "i1.png", "i2.png"}});
+  write_truth(tmp.path(), t);
+  const std::string file = tmp.file("truth/truth.json");
+  std::ifstream in(file);
+  nlohmann::json j = nlohmann::json::parse(in);
+  edit(j);
+  std::ofstream(file) << j.dump();
+  return file;
+}
+
+// A data set from before instance images (schema 1) still reads, with no instance images.
+TEST(DatasetIo, SchemaOneTruthReadsWithoutInstanceImages) {
+  test::TempDir tmp;
+  truth_edited(tmp, [](nlohmann::json& j) {
+    j["schema_version"] = 1;
+    j.erase("instance_names");
+    j["views"][0].erase("instance");
+  });
+  const DatasetTruth r = read_truth(tmp.path());
+  EXPECT_TRUE(r.instance_names.empty());
+  EXPECT_TRUE(r.views.at(0).instance.empty());
+  EXPECT_EQ(r.views[0].material.size(), 3u);
+}
+
+TEST(DatasetIo, SchemaTwoTruthWithoutInstanceKeysIsRefusedNamingThem) {
+  test::TempDir tmp;
+  const std::string file = truth_edited(tmp, [](nlohmann::json& j) { j.erase("instance_names"); });
+  try {
+    read_truth(tmp.path());
+    FAIL() << "truth without instance_names accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "instance_names");
+    EXPECT_EQ(e.file(), file);
+  }
+  truth_edited(tmp, [](nlohmann::json& j) { j["views"][0].erase("instance"); });
+  try {
+    read_truth(tmp.path());
+    FAIL() << "a view without instance images accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "views[0].instance");
+  }
+  truth_edited(tmp, [](nlohmann::json& j) { j["views"][0]["instance"] = {"i0.png"}; });
+  try {
+    read_truth(tmp.path());
+    FAIL() << "one instance image for three cameras accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "views[0].instance");
+  }
 }
 
 TEST(DatasetIo, MissingKeyIsNamed) {

@@ -2,6 +2,7 @@
 // shadows, and the projector's light and its occlusion.
 #include <gtest/gtest.h>
 
+#include "evg/core/error.hpp"
 #include "evg/sim/projector.hpp"
 #include "evg/sim/render.hpp"
 #include "render_test_world.hpp"
@@ -39,6 +40,63 @@ TEST(RenderAnalytic, FrontoParallelPlaneHasItsDistanceAsDepthEverywhere) {
       ASSERT_NEAR(out.depth.at(x, y), 3.0f, 2e-5f) << x << "," << y;
       ASSERT_EQ(out.material.at(x, y), 0);
     }
+}
+
+// Two boxes of one material that are two objects, and one object made of two meshes of two
+// materials: the instance image follows the object, the material image the material.
+TEST(RenderAnalytic, InstanceIdsNameTheObjectNotTheMaterial) {
+  World world;
+  world.materials = {paint("grey", {0.5, 0.5, 0.5}), paint("red", {0.8, 0.2, 0.2})};
+  const Vec3 lo_a(-0.9, -0.3, 2.0), hi_a(-0.3, 0.3, 2.4), lo_b(0.3, -0.3, 2.0), hi_b(0.9, 0.3, 2.4);
+  const Vec3 lo_c(-0.3, 0.4, 2.0), hi_c(0.3, 0.8, 2.4);
+  world.objects = {"left", "right"};
+  world.meshes = {box_mesh(lo_a, hi_a, 0, "left"), box_mesh(lo_b, hi_b, 0, "right/base"),
+                  box_mesh(lo_c, hi_c, 1, "right/top")};
+  world.meshes[0].object = 0;
+  world.meshes[1].object = 1;
+  world.meshes[2].object = 1;
+  const Renderer renderer(world);
+  const CameraModel model = distorted_camera(80, 60, 40);
+  const LinearImages out = renderer.render_linear(model, Pose::Identity(), std::nullopt, {});
+  int seen[3] = {0, 0, 0};
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x) {
+      const Vec3 d = model.ray(Vec2(x, y));
+      const int ha = ray_box_certain(Vec3::Zero(), d, lo_a, hi_a, 1e-4);
+      const int hb = ray_box_certain(Vec3::Zero(), d, lo_b, hi_b, 1e-4);
+      const int hc = ray_box_certain(Vec3::Zero(), d, lo_c, hi_c, 1e-4);
+      if (ha == 0 || hb == 0 || hc == 0) continue;  // too close to an edge to call
+      const int mesh = ha > 0 ? 0 : hb > 0 ? 1 : hc > 0 ? 2 : -1;
+      const int instance = mesh < 0 ? 0 : world.meshes[std::size_t(mesh)].object + 1;
+      ASSERT_EQ(out.instance.at(x, y), instance) << x << "," << y;
+      ASSERT_EQ(out.material.at(x, y), mesh < 0 ? 255 : world.meshes[std::size_t(mesh)].material)
+          << x << "," << y;
+      ++seen[instance];
+    }
+  EXPECT_GT(seen[0], 100);  // background
+  EXPECT_GT(seen[1], 100);  // left
+  EXPECT_GT(seen[2], 100);  // right, its two meshes
+}
+
+// A mesh that names no object (a world built by hand) reads 0, as a miss does; an index past
+// the objects is refused when the renderer is built.
+TEST(RenderAnalytic, MeshesWithoutAnObjectReadZeroAndBadObjectIndicesAreRefused) {
+  World world;
+  world.materials = {paint("wall", {0.5, 0.5, 0.5})};
+  world.meshes = {quad_mesh({0, 0, 3}, {20, 0, 0}, {0, 20, 0}, 0, "wall")};
+  {
+    const Renderer renderer(world);
+    const LinearImages out =
+        renderer.render_linear(distorted_camera(16, 12, 20), Pose::Identity(), std::nullopt, {});
+    for (std::uint16_t v : out.instance.data) ASSERT_EQ(v, 0);
+  }
+  world.meshes[0].object = 0;  // no objects listed
+  try {
+    const Renderer renderer(world);
+    FAIL() << "an object index past World::objects was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("meshes[0] (wall).object"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RenderAnalytic, BoxSilhouettesAndMaterialIdsWhereTheRaysSay) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "evg/core/error.hpp"
@@ -33,6 +34,8 @@ World corridor() {
                   quad_mesh({2, 1, 1}, {3, 0, 0}, {0, 0, 1}, 1, "left"),
                   quad_mesh({2, -1, 1}, {3, 0, 0}, {0, 0, -1}, 1, "right"),
                   box_mesh({1.5, -0.6, 0}, {1.9, -0.2, 0.5}, 2, "box")};
+  world.objects = {"floor", "walls", "box"};  // the two walls are one object
+  for (int m : {0, 1, 2, 3}) world.meshes[std::size_t(m)].object = std::max(0, m - 1);
   Light a, b;
   a.position = {1, 0, 1.8};
   b.position = {3.5, 0.5, 1.8};
@@ -77,6 +80,7 @@ TEST(RenderConsistency, PacketsMatchTheSingleRayReference) {
     // Packet and single-ray traversal may round a hit differently in the last bits only.
     EXPECT_LT(mismatch_fraction(fast.depth.data, ref.depth.data, 1e-4), 0.002);
     EXPECT_LT(mismatch_fraction(fast.material.data, ref.material.data, 0), 0.002);
+    EXPECT_LT(mismatch_fraction(fast.instance.data, ref.instance.data, 0), 0.002);
     EXPECT_LT(mismatch_fraction(fast.plain.data, ref.plain.data, 1e-4), 0.002);
     EXPECT_LT(mismatch_fraction(fast.textured.data, ref.textured.data, 1e-4), 0.002);
   }
@@ -104,6 +108,7 @@ TEST(RenderConsistency, IdenticalBytesWhateverTheThreadCount) {
     EXPECT_EQ(one.plain.data, other->plain.data);
     EXPECT_EQ(one.depth.data, other->depth.data);
     EXPECT_EQ(one.material.data, other->material.data);
+    EXPECT_EQ(one.instance.data, other->instance.data);
   }
   // The two lightings carry independent noise, and a new seed changes it.
   EXPECT_NE(one.textured.data, one.plain.data);

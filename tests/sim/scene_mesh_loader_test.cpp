@@ -148,6 +148,9 @@ TEST_F(MeshLoader, ThroughASceneFile) {
   EXPECT_EQ(s.world.textures.size(), 1u);
   EXPECT_EQ(s.world.meshes[1].material, s.world.material_index("grey"));
   EXPECT_NEAR(bounds(s.world.meshes[1]).min().z(), 0.5, 1e-6);
+  EXPECT_EQ(s.world.objects, (std::vector<std::string>{"c", "t"}));  // one instance a file
+  EXPECT_EQ(s.world.meshes[0].object, 0);
+  EXPECT_EQ(s.world.meshes[1].object, 1);
 }
 
 TEST_F(MeshLoader, SolidTrueOnAnOpenMeshIsAnError) {

@@ -76,6 +76,22 @@ TEST(SceneParser, EverySolidTypeBecomesClosedMeshes) {
   }
 }
 
+// Instances: one per scene object, in file order; a wall's segments and a plant's three
+// meshes are one object each.
+TEST(SceneParser, EachSceneObjectIsOneInstanceWhateverItsMeshes) {
+  test::TempDir dir;
+  const Scene s = load_scene(write(dir.file("s.scene"), kSolids));
+  EXPECT_EQ(s.world.objects, (std::vector<std::string>{"f", "c", "w", "d", "b", "p4", "p8", "pl"}));
+  auto object_of = [&](const std::string& mesh) {
+    return s.world.objects.at(std::size_t(mesh_named(s, mesh).object));
+  };
+  EXPECT_EQ(object_of("w/0"), "w");
+  EXPECT_EQ(object_of("w/1"), "w");
+  EXPECT_EQ(object_of("d"), "d");
+  for (const char* part : {"pl/pot", "pl/stem", "pl/leaves"}) EXPECT_EQ(object_of(part), "pl");
+  for (const auto& m : s.world.meshes) EXPECT_GE(m.object, 0) << m.name;
+}
+
 TEST(SceneParser, RunParametersRoundTrip) {
   test::TempDir dir;
   const std::string text = R"(

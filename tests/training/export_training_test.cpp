@@ -16,6 +16,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 #include <sstream>
 
 #include "evg/core/error.hpp"
@@ -181,9 +182,9 @@ TEST_F(ExportTraining, WritesEveryPairOfEveryGroundViewAndNothingHalfWritten) {
   for (const auto& p : pair_names()) {
     EXPECT_EQ(view_ids(p).size(), ground) << p;
     EXPECT_EQ(read_tum(out() + "/poses/" + p + ".txt").size(), ground);
-    for (const char* f :
-         {"im0.png", "im1.png", "im0_textured.png", "im1_textured.png", "disp0.pfm",
-          "disp0_kitti.png", "calib.txt", "depth0.exr", "depth0_mm.png", "material0.png"})
+    for (const char* f : {"im0.png", "im1.png", "im0_textured.png", "im1_textured.png", "disp0.pfm",
+                          "disp0_kitti.png", "calib.txt", "depth0.exr", "depth0_mm.png",
+                          "material0.png", "instance0.png"})
       EXPECT_TRUE(fs::exists(out() + "/stereo/" + p + "/" + view_ids(p).front() + "/" + f)) << f;
   }
   EXPECT_EQ(read_tum(out() + "/poses/rig.txt").size(), ground);
@@ -192,7 +193,7 @@ TEST_F(ExportTraining, WritesEveryPairOfEveryGroundViewAndNothingHalfWritten) {
   std::ifstream readme(out() + "/README");
   std::stringstream text;
   text << readme.rdbuf();
-  for (const char* s : {"z-depth", "+inf", "0 = no value", "instance", "TUM", "T_world_rig"})
+  for (const char* s : {"z-depth", "+inf", "0 = no value", "INSTANCE IDS", "TUM", "T_world_rig"})
     EXPECT_NE(text.str().find(s), std::string::npos) << s;
 }
 
@@ -437,7 +438,8 @@ TEST_F(ExportTraining, OpenCVReadsEveryImageAndTheEncodingsAgree) {
     const cv::Mat m = cv::imread(e.path(), cv::IMREAD_UNCHANGED);
     ASSERT_FALSE(m.empty()) << e.path();
     const std::string name = e.path().filename();
-    if (name.find("_mm.png") != std::string::npos || name == "disp0_kitti.png") {
+    if (name.find("_mm.png") != std::string::npos || name == "disp0_kitti.png" ||
+        name.find("instance") != std::string::npos) {
       EXPECT_EQ(m.type(), CV_16UC1) << e.path();
     }
     if (ext == ".pfm" || ext == ".exr") {
@@ -470,6 +472,59 @@ TEST_F(ExportTraining, OpenCVReadsEveryImageAndTheEncodingsAgree) {
         EXPECT_NEAR(mm.at<std::uint16_t>(v, u), 1000.0 * z.at<float>(v, u), 0.5 + 1e-3);
       }
   }
+}
+
+// Instance images: the raw ones are the renderer's, the rectified ones agree with a fresh
+// render of the rectified left camera except where nearest-pixel resampling meets an object
+// edge; an instance is there exactly where a material is; every id names an object.
+TEST_F(ExportTraining, InstanceImagesNameTheSceneObjectsTheRaysHit) {
+  const evg::io::DatasetTruth truth = evg::io::read_truth(dataset());
+  ASSERT_EQ(truth.instance_names, scene_->world.objects);
+  const std::string id0 = truth.views[0].id;
+  const cv::Mat raw =
+      cv::imread(out() + "/views/" + id0 + "/cam0_instance.png", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(raw.type(), CV_16UC1);
+  const auto raw_render = renderer_->render_linear(
+      truth.rig.cameras[0].model, truth.rig.T_world_camera(truth.views[0].T_world_rig, 0),
+      std::nullopt, scene_->projector);
+  std::size_t raw_same = 0;
+  for (int v = 0; v < raw.rows; ++v)
+    for (int u = 0; u < raw.cols; ++u)
+      raw_same += raw.at<std::uint16_t>(v, u) == raw_render.instance.at(u, v);
+  EXPECT_GE(double(raw_same), 0.999 * double(raw.total()));
+
+  std::size_t compared = 0, same = 0;
+  std::set<int> seen;
+  for (const auto& p : pair_names()) {
+    const auto poses = read_tum(out() + "/poses/" + p + ".txt");
+    for (const auto& id : view_ids(p)) {
+      const std::string dir = out() + "/stereo/" + p + "/" + id + "/";
+      const cv::Mat inst = cv::imread(dir + "instance0.png", cv::IMREAD_UNCHANGED);
+      const cv::Mat mat = cv::imread(dir + "material0.png", cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(inst.type(), CV_16UC1) << dir;
+      ASSERT_EQ(inst.size(), mat.size()) << dir;
+      const auto lin =
+          renderer_->render_linear(rectified_camera(read_calib(dir + "calib.txt")),
+                                   poses.at(view_index(id)), std::nullopt, scene_->projector);
+      for (int v = 0; v < inst.rows; ++v)
+        for (int u = 0; u < inst.cols; ++u) {
+          const int i = inst.at<std::uint16_t>(v, u);
+          ASSERT_EQ(i == 0, mat.at<std::uint8_t>(v, u) == 255) << dir << " " << u << "," << v;
+          ASSERT_LE(i, int(truth.instance_names.size()));
+          seen.insert(i);
+          if (i == 0) continue;  // a miss, or outside the raw image (the rectified border)
+          ++compared;
+          same += i == lin.instance.at(u, v);
+        }
+    }
+  }
+  std::printf(
+      "rectified instance ids equal to the rectified render at %.2f%% of %zu labelled "
+      "pixels; "
+      "%zu distinct ids\n",
+      100.0 * double(same) / double(compared), compared, seen.size());
+  EXPECT_GE(double(same), 0.98 * double(compared));
+  EXPECT_GE(seen.size(), 6u);  // the quick hallway's views see walls, floor, ceiling, doors...
 }
 
 TEST_F(ExportTraining, RosYamlParsesWithTheTrueCalibration) {

@@ -54,7 +54,8 @@ Eigen::Matrix<double, 3, 4> projection(const CameraModel& m, double tx) {
 }
 
 std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& pairs,
-                   std::size_t views, bool textured, bool kitti, const std::string& rendered) {
+                   std::size_t views, bool textured, bool kitti, bool instances,
+                   const std::string& rendered) {
   std::ostringstream s;
   s.precision(6);
   s << "evgrid training export of data set \"" << ds.name << "\" (seed " << ds.seed << "), "
@@ -74,8 +75,10 @@ std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& 
     s << "views/VIEW/CAMERA_textured.png   raw image lit by the rig's texture projector\n";
   s << "views/VIEW/CAMERA_depth.exr      float32 z-depth [m], 0 = no value (nothing hit)\n"
        "views/VIEW/CAMERA_depth_mm.png   uint16 z-depth [mm] (ROS REP 118), 0 = no value\n"
-       "views/VIEW/CAMERA_material.png   uint8 material id, 255 = nothing hit (names below)\n"
-       "calibration/CAMERA.yaml          ROS camera_calibration_parsers YAML of the raw camera\n"
+       "views/VIEW/CAMERA_material.png   uint8 material id, 255 = nothing hit (names below)\n";
+  if (instances)
+    s << "views/VIEW/CAMERA_instance.png   uint16 instance id, 0 = nothing hit (names below)\n";
+  s << "calibration/CAMERA.yaml          ROS camera_calibration_parsers YAML of the raw camera\n"
        "                                 (plumb_bob: [k1, k2, 0, 0, 0]; R = I; P = [K | 0])\n"
        "calibration/rig_cameras.txt      T_rig_camera per camera: name tx ty tz qx qy qz qw\n"
        "calibration/PAIR/left.yaml, right.yaml  ROS stereo YAML of the rectified pair (raw K, D;\n"
@@ -98,8 +101,11 @@ std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& 
        "none\n"
        "  depth0_mm.png                  uint16 the same in mm (REP 118), 0 = no value\n"
        "  material0.png                  uint8 material id of the rectified left pixel, 255 = "
-       "none\n"
-       "  calib.txt                      Middlebury: cam0, cam1, doffs = 0, baseline [mm], width,\n"
+       "none\n";
+  if (instances)
+    s << "  instance0.png                  uint16 instance id of the rectified left pixel, 0 = "
+         "none\n";
+  s << "  calib.txt                      Middlebury: cam0, cam1, doffs = 0, baseline [mm], width,\n"
        "                                 height, ndisp, isint, vmin, vmax; Z = baseline * f / (d + "
        "doffs)\n\n"
        "DISPARITY SOURCE: ";
@@ -115,9 +121,15 @@ std::string readme(const io::Dataset& ds, const std::vector<PairRectification>& 
          "from the depth images, so it is left out rather than blended. A structure thinner\n"
          "than a raw pixel that falls between raw pixel centres is missed (about 0.1% of the\n"
          "pixels of the quick hallway); `evgrid export-training --scene` renders it instead.\n";
-  s << "Material images are resampled (nearest raw pixel) in both cases.\n"
-       "SEGMENTATION: material ids only. The data set holds no instance ids, so there are no\n"
-       "instance segmentation images.\n\nPAIRS (left_right: baseline, rectified f, cx, cy):\n";
+  s << "Material and instance images are resampled (nearest raw pixel) in both cases.\n";
+  if (instances)
+    s << "SEGMENTATION: material ids (uint8, 255 = none) and instance ids (uint16, 0 = none): an\n"
+         "instance is one object of the scene file (a wall with its segments, a plant with its\n"
+         "pot, stem and leaves, a model file with all its meshes), ids and names listed below.\n";
+  else
+    s << "SEGMENTATION: material ids only. The data set was written with schema 1, which has no\n"
+         "instance images; simulate it again to get them.\n";
+  s << "\nPAIRS (left_right: baseline, rectified f, cx, cy):\n";
   for (const auto& p : pairs)
     s << "  " << p.name << ": B = " << p.baseline_m << " m, f = " << p.rectified.fx
       << " px, cx = " << p.rectified.cx << ", cy = " << p.rectified.cy << ", " << p.rectified.width
@@ -169,8 +181,11 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
 
   const Rig& rig = truth.rig;  // the calibration the images were rendered with
   const std::vector<PairRectification> pairs = rectify_pairs(rig);
-  bool textured = true;
-  for (std::size_t v : views) textured = textured && ds.views[v].textured.size() == rig.size();
+  bool textured = true, instances = true;
+  for (std::size_t v : views) {
+    textured = textured && ds.views[v].textured.size() == rig.size();
+    instances = instances && truth.views[v].instance.size() == rig.size();
+  }
 
   // A renderer must be the data set's world: it has to reproduce the first view's truth depth.
   double render_check = 0.0;
@@ -255,10 +270,16 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
   std::string material_names = "MATERIAL IDS (material images):\n";
   for (std::size_t m = 0; m < truth.material_names.size(); ++m)
     material_names += "  " + std::to_string(m) + " " + truth.material_names[m] + "\n";
+  std::string instance_names;
+  if (instances) {
+    instance_names = "\nINSTANCE IDS (instance images; 0 = nothing hit):\n";
+    for (std::size_t i = 0; i < truth.instance_names.size(); ++i)
+      instance_names += "  " + std::to_string(i + 1) + " " + truth.instance_names[i] + "\n";
+  }
   detail::write_text((root / "README").string(),
-                     readme(ds, pairs, views.size(), textured, options.kitti,
+                     readme(ds, pairs, views.size(), textured, options.kitti, instances,
                             options.render_depth ? options.render_source : "") +
-                         "\n" + material_names);
+                         "\n" + material_names + instance_names);
   result.files += 1;
 
   for (std::size_t n = 0; n < views.size(); ++n) {
@@ -282,11 +303,16 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
       }
       raw[c].depth = io::read_image_f32(ds.path(tv.depth.at(c)));
       copy(ds.path(tv.depth.at(c)), vdir / (name + "_depth.exr"));
-      detail::write_png16((vdir / (name + "_depth_mm.png")).string(),
-                          detail::depth_to_mm(raw[c].depth));
+      io::write_png16((vdir / (name + "_depth_mm.png")).string(),
+                      detail::depth_to_mm(raw[c].depth));
       raw[c].material = io::read_image_u8(ds.path(tv.material.at(c)));
       copy(ds.path(tv.material.at(c)), vdir / (name + "_material.png"));
       result.files += 4;
+      if (instances) {
+        raw[c].instance = io::read_image_u16(ds.path(tv.instance.at(c)));
+        copy(ds.path(tv.instance.at(c)), vdir / (name + "_instance.png"));
+        result.files += 1;
+      }
     }
     for (const auto& p : pairs) {
       const fs::path pdir = root / "stereo" / p.name / view.id;
@@ -306,13 +332,17 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
       }
       write_pfm((pdir / "disp0.pfm").string(), r.disparity);
       if (options.kitti) {
-        detail::write_png16((pdir / "disp0_kitti.png").string(),
-                            detail::disparity_to_kitti(r.disparity));
+        io::write_png16((pdir / "disp0_kitti.png").string(),
+                        detail::disparity_to_kitti(r.disparity));
         result.files += 1;
       }
       io::write_exr((pdir / "depth0.exr").string(), r.depth);
-      detail::write_png16((pdir / "depth0_mm.png").string(), detail::depth_to_mm(r.depth));
+      io::write_png16((pdir / "depth0_mm.png").string(), detail::depth_to_mm(r.depth));
       io::write_png((pdir / "material0.png").string(), r.material);
+      if (instances) {
+        io::write_png16((pdir / "instance0.png").string(), r.instance);
+        result.files += 1;
+      }
       detail::write_middlebury_calib((pdir / "calib.txt").string(), p.rectified, p.baseline_m,
                                      r.disparity);
       result.files += 8;

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "evg/core/error.hpp"
@@ -45,17 +44,6 @@ ImageF read_pfm(const std::string& path) {
 }
 
 namespace detail {
-
-void write_png16(const std::string& path, const Image<std::uint16_t>& image) {
-  cv::Mat m(image.height, image.width, CV_16UC1, const_cast<std::uint16_t*>(image.data.data()));
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, m);
-  } catch (const cv::Exception& e) {
-    throw IoError(path, std::string("cannot write PNG: ") + e.what());
-  }
-  if (!ok) throw IoError(path, "cannot write PNG");
-}
 
 Image<std::uint16_t> depth_to_mm(const ImageF& depth) {
   Image<std::uint16_t> out(depth.width, depth.height, 1, 0);

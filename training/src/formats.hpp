@@ -1,15 +1,13 @@
 #pragma once
-// The file formats of the training export (private): 16-bit PNG, ROS camera YAML, Middlebury
-// calib.txt (TUM trajectory lines: evg/io/trajectory_io.hpp).
+// The file formats of the training export (private): depth in mm and KITTI disparity as 16-bit
+// images (written by evg::io), ROS camera YAML, Middlebury calib.txt (TUM trajectory lines:
+// evg/io/trajectory_io.hpp).
 #include <string>
 
 #include "evg/core/camera.hpp"
 #include "evg/core/image.hpp"
 
 namespace evg::mapper::detail {
-
-/// 16-bit one-channel PNG (OpenCV, kept out of the public headers).
-void write_png16(const std::string& path, const Image<std::uint16_t>& image);
 
 /// z-depth [m] (0 = none) -> millimetres, REP 118: 0 = no value (also beyond 65.535 m).
 Image<std::uint16_t> depth_to_mm(const ImageF& depth);

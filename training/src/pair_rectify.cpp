@@ -68,7 +68,8 @@ bool sample_inverse_depth(const ImageF& depth, const Vec2& p, double tol, double
   return inv_out > 0;
 }
 
-void check_size(const CameraModel& m, const ImageU8& img, const char* what) {
+template <class T>
+void check_size(const CameraModel& m, const Image<T>& img, const char* what) {
   if (!img.empty() && (img.width != m.width || img.height != m.height))
     throw ShapeError(std::string("training export: ") + what + " image is " +
                      std::to_string(img.width) + " x " + std::to_string(img.height) +
@@ -137,6 +138,7 @@ RectifiedPair rectify_view(const PairRectification& pair, const Rig& rig,
   check_size(ml, left.plain, "left plain");
   check_size(ml, left.textured, "left textured");
   check_size(ml, left.material, "left material");
+  check_size(ml, left.instance, "left instance");
   check_size(mr, right.plain, "right plain");
   check_size(mr, right.textured, "right textured");
   if (left.depth.width != ml.width || left.depth.height != ml.height)
@@ -161,6 +163,7 @@ RectifiedPair rectify_view(const PairRectification& pair, const Rig& rig,
   out.disparity = ImageF(w, h, 1, kNoDisparity);
   out.depth = ImageF(w, h, 1, 0.0f);
   out.material = ImageU8(w, h, 1, 255);
+  if (!left.instance.empty()) out.instance = ImageU16(w, h, 1, 0);
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const Vec3 r((u - m.cx) / m.fx, (v - m.cy) / m.fy, 1.0);
@@ -170,11 +173,11 @@ RectifiedPair rectify_view(const PairRectification& pair, const Rig& rig,
         if (inside(ml, pl)) {
           if (!left.plain.empty()) sample_bilinear(left.plain, pl, &out.left.at(u, v));
           if (textured) sample_bilinear(left.textured, pl, &out.left_textured.at(u, v));
-          if (!left.material.empty()) {
-            const int xn = std::clamp(int(std::lround(pl.x())), 0, ml.width - 1);
-            const int yn = std::clamp(int(std::lround(pl.y())), 0, ml.height - 1);
-            out.material.at(u, v) = left.material.at(xn, yn);
-          }
+          // Labels are not blended: the nearest raw pixel's.
+          const int xn = std::clamp(int(std::lround(pl.x())), 0, ml.width - 1);
+          const int yn = std::clamp(int(std::lround(pl.y())), 0, ml.height - 1);
+          if (!left.material.empty()) out.material.at(u, v) = left.material.at(xn, yn);
+          if (!left.instance.empty()) out.instance.at(u, v) = left.instance.at(xn, yn);
           double inv = 0;
           if (!rendered_depth && sample_inverse_depth(left.depth, pl, tol, inv)) {
             const double Z = (1.0 / inv) / dl.z();  // z-depth in the rectified left frame

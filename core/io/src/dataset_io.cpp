@@ -35,14 +35,16 @@ void save_json(const std::string& file, const json& j) {
   });
 }
 
-void check_schema(const json& j, const std::string& file, const char* format) {
+int check_schema(const json& j, const std::string& file, const char* format) {
   if (get<std::string>(j, "format", file, "") != format)
     throw InputError(file, 0, "format", std::string("is not '") + format + "'");
   const int v = get<int>(j, "schema_version", file, "");
-  if (v != kDatasetSchemaVersion)
-    throw InputError(
-        file, 0, "schema_version",
-        "is " + std::to_string(v) + "; this build reads " + std::to_string(kDatasetSchemaVersion));
+  if (v < kOldestDatasetSchemaVersion || v > kDatasetSchemaVersion)
+    throw InputError(file, 0, "schema_version",
+                     "is " + std::to_string(v) + "; this build reads " +
+                         std::to_string(kOldestDatasetSchemaVersion) + " to " +
+                         std::to_string(kDatasetSchemaVersion));
+  return v;
 }
 
 ViewKind kind_from(const std::string& s, const std::string& file, const std::string& where) {
@@ -62,8 +64,9 @@ void check_per_camera(const std::vector<std::string>& v, std::size_t n, const st
 /// The data set's JSON read field by field; each check names the key it refuses.
 Dataset read_dataset_json(const std::string& dir, const std::string& file) {
   const json j = load_json(file);
-  check_schema(j, file, "evgrid-dataset");
+  const int version = check_schema(j, file, "evgrid-dataset");
   Dataset d;
+  d.schema_version = version;
   d.root = dir;
   d.name = get<std::string>(j, "name", file, "");
   d.seed = get<std::uint64_t>(j, "seed", file, "");
@@ -132,7 +135,7 @@ void write_dataset(const std::string& dir, const Dataset& d) {
 DatasetTruth read_truth(const std::string& dir) {
   const std::string file = dir + "/truth/truth.json";
   const json j = load_json(file);
-  check_schema(j, file, "evgrid-truth");
+  const int version = check_schema(j, file, "evgrid-truth");
   DatasetTruth t;
   t.rig = detail::rig_from_json(get<json>(j, "rig", file, ""), file, "rig");
   const json cams = get<json>(j, "imperfections", file, "");
@@ -154,6 +157,7 @@ DatasetTruth read_truth(const std::string& dir) {
   t.pose_noise.drift_m_per_stop = get<double>(pn, "drift_m_per_stop", file, "pose_noise");
   t.pose_noise.drift_rad_per_stop = get<double>(pn, "drift_rad_per_stop", file, "pose_noise");
   t.material_names = get<std::vector<std::string>>(j, "material_names", file, "");
+  if (version >= 2) t.instance_names = get<std::vector<std::string>>(j, "instance_names", file, "");
   const json views = get<json>(j, "views", file, "");
   for (std::size_t i = 0; i < views.size(); ++i) {
     const std::string where = "views[" + std::to_string(i) + "]";
@@ -163,6 +167,10 @@ DatasetTruth read_truth(const std::string& dir) {
                                            where + ".T_world_rig");
     v.depth = get<std::vector<std::string>>(views[i], "depth", file, where);
     v.material = get<std::vector<std::string>>(views[i], "material", file, where);
+    if (version >= 2) v.instance = get<std::vector<std::string>>(views[i], "instance", file, where);
+    check_per_camera(v.depth, t.rig.size(), file, where + ".depth");
+    check_per_camera(v.material, t.rig.size(), file, where + ".material");
+    check_per_camera(v.instance, t.rig.size(), file, where + ".instance");
     t.views.push_back(std::move(v));
   }
   t.occupancy = get<std::string>(j, "occupancy", file, "");
@@ -182,7 +190,8 @@ void write_truth(const std::string& dir, const DatasetTruth& t) {
     views.push_back({{"id", v.id},
                      {"T_world_rig", detail::to_json(v.T_world_rig)},
                      {"depth", v.depth},
-                     {"material", v.material}});
+                     {"material", v.material},
+                     {"instance", v.instance}});
   const json j = {{"format", "evgrid-truth"},
                   {"schema_version", kDatasetSchemaVersion},
                   {"rig", detail::to_json(t.rig)},
@@ -194,6 +203,7 @@ void write_truth(const std::string& dir, const DatasetTruth& t) {
                     {"drift_m_per_stop", t.pose_noise.drift_m_per_stop},
                     {"drift_rad_per_stop", t.pose_noise.drift_rad_per_stop}}},
                   {"material_names", t.material_names},
+                  {"instance_names", t.instance_names},
                   {"views", views},
                   {"occupancy", t.occupancy},
                   {"albedo", t.albedo}};

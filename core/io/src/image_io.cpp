@@ -66,6 +66,9 @@ void write_any(const std::string& path, const Image<T>& img, OIIO::TypeDesc type
 ImageU8 read_image_u8(const std::string& path) {
   return read_any<std::uint8_t>(path, OIIO::TypeDesc::UINT8);
 }
+ImageU16 read_image_u16(const std::string& path) {
+  return read_any<std::uint16_t>(path, OIIO::TypeDesc::UINT16);
+}
 ImageF read_image_f32(const std::string& path) {
   return read_any<float>(path, OIIO::TypeDesc::FLOAT);
 }
@@ -79,6 +82,10 @@ void write_png(const std::string& path, const ImageU8& image) {
   // zlib level 6 (the default) made PNG compression the largest cost of a simulation run;
   // level 1 is several times faster for files about a fifth larger.
   write_any(path, image, OIIO::TypeDesc::UINT8, nullptr, 1);
+}
+
+void write_png16(const std::string& path, const ImageU16& image) {
+  write_any(path, image, OIIO::TypeDesc::UINT16, nullptr, 1);
 }
 
 void write_exr(const std::string& path, const ImageF& image) {

@@ -22,18 +22,20 @@ struct RenderCamera {
 };
 
 struct RenderedImages {
-  ImageU8 textured;  ///< lit with the projector (for matching); empty if not asked
-  ImageU8 plain;     ///< regular light only (for colouring and learning)
-  ImageF depth;      ///< z-depth along the optical axis [m]; 0 where nothing was hit
-  ImageU8 material;  ///< material id per pixel, 255 where nothing was hit
+  ImageU8 textured;   ///< lit with the projector (for matching); empty if not asked
+  ImageU8 plain;      ///< regular light only (for colouring and learning)
+  ImageF depth;       ///< z-depth along the optical axis [m]; 0 where nothing was hit
+  ImageU8 material;   ///< material id per pixel, 255 where nothing was hit
+  ImageU16 instance;  ///< World::objects index + 1 per pixel, 0 where no object was hit
 };
 
 /// The images before the camera response: linear RGB irradiance times albedo, unclamped.
 struct LinearImages {
-  ImageF textured;   ///< 3 channels; empty without a projector pose
-  ImageF plain;      ///< 3 channels
-  ImageF depth;      ///< 1 channel, z-depth [m], 0 = miss
-  ImageU8 material;  ///< 1 channel, 255 = miss
+  ImageF textured;    ///< 3 channels; empty without a projector pose
+  ImageF plain;       ///< 3 channels
+  ImageF depth;       ///< 1 channel, z-depth [m], 0 = miss
+  ImageU8 material;   ///< 1 channel, 255 = miss
+  ImageU16 instance;  ///< 1 channel, object index + 1, 0 = miss
 };
 
 struct RayHit {

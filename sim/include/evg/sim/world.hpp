@@ -40,6 +40,7 @@ struct Mesh {
   std::string name;
   int material = 0;                        ///< index into World::materials
   bool solid = true;                       ///< closed: its interior is occupied in the truth
+  int object = -1;                         ///< index into World::objects; -1: none
   std::vector<Eigen::Vector3f> vertices;   ///< world frame [m]
   std::vector<Eigen::Vector3i> triangles;  ///< counter-clockwise seen from outside
   std::vector<Eigen::Vector2f> uvs;        ///< per vertex; empty unless image-textured
@@ -70,6 +71,10 @@ struct World {
   std::vector<Material> materials;
   std::vector<ImageU8> textures;
   std::vector<Mesh> meshes;
+  /// The scene's objects by name: a mesh's instance. A wall's segments, a plant's pot, stem
+  /// and leaves and a model file's meshes are one object each; instance images store
+  /// object index + 1 (0: no object).
+  std::vector<std::string> objects;
   std::vector<Light> lights;
   double ambient = 0.15;           ///< ambient fraction of albedo (no shadows)
   Vec3 background{0.0, 0.0, 0.0};  ///< colour of rays that hit nothing

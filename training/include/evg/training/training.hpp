@@ -44,15 +44,18 @@ struct RectifiedPair {
   ImageU8 left, right;                    ///< plain (regular light) RGB, bilinear
   ImageU8 left_textured, right_textured;  ///< projector-lit RGB; empty without textured input
   ImageF disparity;                       ///< left image, f * B / Z [px]; +inf where no value
-  ImageF depth;      ///< left image, z-depth in the rectified left frame [m]; 0 where no value
-  ImageU8 material;  ///< left image, material id (nearest raw pixel); 255 where none
+  ImageF depth;       ///< left image, z-depth in the rectified left frame [m]; 0 where no value
+  ImageU8 material;   ///< left image, material id (nearest raw pixel); 255 where none
+  ImageU16 instance;  ///< left image, instance id (nearest raw pixel); 0 where none; empty
+                      ///< when the raw left camera has no instance image
 };
 
 struct RawCameraImages {
-  ImageU8 plain;     ///< 8-bit RGB as the data set holds it
-  ImageU8 textured;  ///< may be empty
-  ImageF depth;      ///< truth z-depth [m], 0 = miss
-  ImageU8 material;  ///< truth material id, 255 = miss
+  ImageU8 plain;      ///< 8-bit RGB as the data set holds it
+  ImageU8 textured;   ///< may be empty
+  ImageF depth;       ///< truth z-depth [m], 0 = miss
+  ImageU8 material;   ///< truth material id, 255 = miss
+  ImageU16 instance;  ///< truth instance id, 0 = miss; may be empty (schema 1 data set)
 };
 
 /// Resamples the raw images of `pair` through `rig` (the calibration the images were rendered

@@ -30,7 +30,8 @@ struct Image {
   const T* row(int y) const { return data.data() + std::size_t(y) * width * channels; }
 };
 
-using ImageU8 = Image<std::uint8_t>;  ///< 8-bit, values 0..255
-using ImageF = Image<float>;          ///< float; colour in [0, 1], depth in metres
+using ImageU8 = Image<std::uint8_t>;    ///< 8-bit, values 0..255
+using ImageU16 = Image<std::uint16_t>;  ///< 16-bit (instance ids, depth in mm)
+using ImageF = Image<float>;            ///< float; colour in [0, 1], depth in metres
 
 }  // namespace evg

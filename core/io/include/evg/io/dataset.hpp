@@ -11,7 +11,9 @@
 
 namespace evg::io {
 
-inline constexpr int kDatasetSchemaVersion = 1;
+/// Written: 2 (truth with instance images). Read: 1 and 2 (docs/dataset.md, "Versions").
+inline constexpr int kDatasetSchemaVersion = 2;
+inline constexpr int kOldestDatasetSchemaVersion = 1;
 
 enum class ViewKind { kGround, kOverhead };
 const char* to_string(ViewKind k);
@@ -62,6 +64,9 @@ struct TruthView {
   Pose T_world_rig = Pose::Identity();  ///< true pose
   std::vector<std::string> depth;       ///< per camera: OpenEXR, z-depth along the optical axis [m]
   std::vector<std::string> material;    ///< per camera: 8-bit PNG of material ids, 255 = none
+  /// Per camera: 16-bit PNG of instance ids (instance_names index + 1), 0 = none. Empty in a
+  /// schema 1 data set, which has no instance images.
+  std::vector<std::string> instance;
 };
 
 struct DatasetTruth {
@@ -70,6 +75,7 @@ struct DatasetTruth {
   double calibration_residual_px = 0.0;      ///< stated max residual of the reported calibration
   PoseNoise pose_noise;
   std::vector<std::string> material_names;  ///< id -> name
+  std::vector<std::string> instance_names;  ///< instance id - 1 -> scene object name
   std::vector<TruthView> views;             ///< same order as Dataset::views
   std::string occupancy;                    ///< uint8 grid of TruthFlags (relative path)
   std::string albedo;                       ///< SparseColours of occupied cells (relative path)

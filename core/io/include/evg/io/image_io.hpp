@@ -1,5 +1,5 @@
 #pragma once
-// PNG (8-bit) and OpenEXR (float) images. Writes are atomic.
+// PNG (8- and 16-bit) and OpenEXR (float) images. Writes are atomic.
 #include <string>
 #include <vector>
 
@@ -9,6 +9,8 @@ namespace evg::io {
 
 /// Reads any 8-bit image OpenImageIO knows (PNG in practice). Throws evg::IoError.
 ImageU8 read_image_u8(const std::string& path);
+/// Reads a 16-bit image (instance ids, depth in mm; 8-bit files are scaled by OpenImageIO).
+ImageU16 read_image_u16(const std::string& path);
 /// Reads a float image (OpenEXR depth: one channel, metres).
 ImageF read_image_f32(const std::string& path);
 
@@ -22,6 +24,8 @@ ImageU8 read_camera_image(const std::string& path, const std::string& view_id,
                           const std::string& camera, int width, int height);
 
 void write_png(const std::string& path, const ImageU8& image);
+/// Writes a 16-bit PNG (big-endian samples, as the format has them).
+void write_png16(const std::string& path, const ImageU16& image);
 /// Writes an OpenEXR file with float channels (zip-compressed, lossless).
 void write_exr(const std::string& path, const ImageF& image);
 
