@@ -3,7 +3,7 @@ evg_module(metrics
   SOURCES src/baseline.cpp src/cell_counts.cpp src/distance_histogram.cpp
           src/distance_transform.cpp src/grid_score.cpp src/range_score.cpp
           src/range_score_json.cpp src/score_inputs.cpp src/score_json.cpp src/score_pictures.cpp
-          src/score_report.cpp
+          src/score_report.cpp src/traversable.cpp
   PUBLIC evg::core evg::io
   PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
 if(EVG_BUILD_BENCHMARKS)

@@ -4,7 +4,7 @@ find_package(assimp REQUIRED)
 find_package(yaml-cpp REQUIRED)
 evg_module(sim
   SOURCES src/calibration.cpp src/camera_response.cpp src/contact_sheet.cpp
-          src/contact_sheet_font.cpp src/material_patterns.cpp src/mesh_loader.cpp src/noise.cpp
+          src/material_patterns.cpp src/mesh_loader.cpp src/noise.cpp
           src/pose_noise.cpp src/projector.cpp src/render.cpp src/render_embree.cpp
           src/render_shade.cpp src/render_trace.cpp src/scene_objects.cpp src/scene_params.cpp
           src/scene_parse_world.cpp src/scene_parser.cpp src/scene_reader.cpp src/simulate.cpp

@@ -1,5 +1,6 @@
 // evgrid score: judge a map against the truth of its data set (docs/metrics.md).
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct ScoreOptions {
   std::vector<double> slices;  ///< [m above floor]
   Thresholds thresholds;
   int picture_scale = 1;
+  double robot_height = 0.0, robot_radius = 0.0;  ///< [m], where given
+  bool robot_height_given = false, robot_radius_given = false;
   std::string ranges;  ///< stereo ranges file (.evr): the --ranges mode
 };
 
@@ -65,6 +68,39 @@ void compare_with_baseline(const metrics::GridScore& score, const ScoreOptions& 
   }
 }
 
+/// The robot as the options give it (defaults where not given).
+metrics::RobotParams given_robot(const ScoreOptions& o) {
+  metrics::RobotParams robot;
+  if (o.robot_height_given) robot.height_m = o.robot_height;
+  if (o.robot_radius_given) robot.radius_m = o.robot_radius;
+  return robot;
+}
+
+/// The robot of the traversable block: the options where given, else a robot the rig's height
+/// plus 0.3 m tall. Without a height from either (a data set with no ground view), or when
+/// the default robot does not fit the grid, the block is left out with a note.
+std::optional<metrics::RobotParams> robot_for(const ScoreOptions& o,
+                                              const metrics::ScoreInputs& inputs) {
+  metrics::RobotParams robot = given_robot(o);
+  if (o.robot_height_given) return robot;
+  if (!inputs.rig_height_m) {
+    std::printf(
+        "\ntraversable: not scored: the data set has no ground view to take the rig "
+        "height from; give --robot-height\n");
+    return std::nullopt;
+  }
+  robot.height_m = *inputs.rig_height_m + metrics::kRobotHeightAboveRigM;
+  try {
+    robot.validate(inputs.classes.spec(), inputs.floor_z);
+  } catch (const InputError& e) {
+    if (e.file() != "--robot-height") throw;  // a bad --robot-radius is the user's to mend
+    std::printf("\ntraversable: not scored with the default robot (rig height + %.2f m): %s\n",
+                metrics::kRobotHeightAboveRigM, e.what());
+    return std::nullopt;
+  }
+  return robot;
+}
+
 /// The grid mode: GRID against DATASET's truth.
 void score_grid(const ScoreOptions& o) {
   metrics::ScoreParams params;
@@ -75,9 +111,11 @@ void score_grid(const ScoreOptions& o) {
   pictures.slice_heights_m = o.slices;
   pictures.pixels_per_cell = o.picture_scale;
   pictures.validate();
+  given_robot(o).validate_values();  // the options' values, before anything is read
   const ProgressFn progress = progress_printer();
   const metrics::ScoreInputs inputs =
       metrics::load_score_inputs(o.grid, o.dataset, params.thresholds, progress);
+  params.robot = robot_for(o, inputs);
   const metrics::GridScore score = metrics::score(inputs, params, progress);
   std::printf("%s", metrics::format_score_table(score).c_str());
   if (!o.json_out.empty()) {
@@ -85,8 +123,9 @@ void score_grid(const ScoreOptions& o) {
     std::printf("\nwrote %s\n", o.json_out.c_str());
   }
   if (!o.pictures.empty()) {
-    const auto written = metrics::write_score_pictures(o.pictures, inputs.classes, inputs.truth,
-                                                       inputs.floor_z, pictures);
+    const auto written =
+        metrics::write_score_pictures(o.pictures, inputs.classes, inputs.truth, inputs.floor_z,
+                                      pictures, score.traversable ? &*score.traversable : nullptr);
     std::printf("wrote %zu files into %s (colour key in key.txt)\n", written.size(),
                 o.pictures.c_str());
   }
@@ -140,7 +179,16 @@ void setup(CLI::App& sub) {
       ->delimiter(',');
   sub.add_option("--picture-scale", o->picture_scale, "pixels per cell in pictures")
       ->capture_default_str();
-  sub.callback([o] { run(*o); });
+  auto* height = sub.add_option("--robot-height", o->robot_height,
+                                "traversable floor: robot height above the floor [m] "
+                                "(default: the rig height + 0.3)");
+  auto* radius = sub.add_option("--robot-radius", o->robot_radius,
+                                "traversable floor: robot footprint radius [m] (default 0.25)");
+  sub.callback([o, height, radius] {
+    o->robot_height_given = height->count() > 0;
+    o->robot_radius_given = radius->count() > 0;
+    run(*o);
+  });
 }
 
 const RegisterCommand kRegister{

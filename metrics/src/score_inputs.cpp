@@ -1,5 +1,6 @@
 #include "evg/metrics/score_inputs.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "evg/core/error.hpp"
@@ -32,6 +33,7 @@ ScoreInputs load_score_inputs(const std::string& grid_path, const std::string& d
   const io::Dataset dataset = io::read_dataset(dataset_dir);
   const io::DatasetTruth truth = io::read_truth(dataset_dir);
   in.floor_z = dataset.floor_z;
+  in.rig_height_m = rig_height_above_floor(dataset);
   const std::string truth_path = dataset.path(truth.occupancy);
   // Shapes first, from the headers, before reading hundreds of MiB.
   require_same_shape(dataset.grid, "the data set grid of " + dataset_dir,
@@ -56,6 +58,17 @@ ScoreInputs load_score_inputs(const std::string& grid_path, const std::string& d
   }
   report(3);
   return in;
+}
+
+std::optional<double> rig_height_above_floor(const io::Dataset& dataset) {
+  std::vector<double> heights;
+  for (const io::ViewRecord& v : dataset.views)
+    if (v.kind == io::ViewKind::kGround)
+      heights.push_back(v.T_world_rig.translation().z() - dataset.floor_z);
+  if (heights.empty()) return std::nullopt;
+  const auto mid = heights.begin() + std::ptrdiff_t(heights.size() / 2);
+  std::nth_element(heights.begin(), mid, heights.end());
+  return *mid;
 }
 
 ColourScore score_colours(const DenseGrid<std::uint8_t>& classes,
@@ -115,6 +128,8 @@ GridScore score(const ScoreInputs& in, const ScoreParams& params, const Progress
   GridScore s = score_classes(in.classes, in.truth, in.floor_z, params, progress);
   if (in.grid_colours && in.albedo)
     s.colour = score_colours(in.classes, in.truth, *in.grid_colours, *in.albedo);
+  if (params.robot)
+    s.traversable = score_traversable(in.classes, in.truth, in.floor_z, *params.robot);
   s.grid_path = in.grid_path;
   s.dataset_dir = in.dataset_dir;
   return s;

@@ -65,6 +65,29 @@ json to_json(const ColourScore& s) {
           {"rms_rgb", rgb(s.rms_rgb)}};
 }
 
+json to_json(const TraversableScore& t) {
+  return {{"robot",
+           {{"height_m", t.robot.height_m},
+            {"radius_m", t.robot.radius_m},
+            {"clearance_m", t.robot.clearance_m}}},
+          {"layers", {t.first_layer, t.last_layer}},
+          {"cell_area_m2", t.cell_area_m2},
+          {"columns",
+           {{"seen", t.seen},
+            {"truly_traversable", t.truly_traversable},
+            {"called_traversable", t.called_traversable},
+            {"traversable_called", t.traversable_called},
+            {"traversable_missed", t.traversable_missed},
+            {"false_traversable", t.false_traversable}}},
+          {"seen_m2", t.area_m2(t.seen)},
+          {"truly_traversable_m2", t.area_m2(t.truly_traversable)},
+          {"called_traversable_m2", t.area_m2(t.called_traversable)},
+          {"traversable_called_m2", t.area_m2(t.traversable_called)},
+          {"traversable_missed_m2", t.area_m2(t.traversable_missed)},
+          {"false_traversable_m2", t.area_m2(t.false_traversable)},
+          {"recall", value(t.recall())}};
+}
+
 }  // namespace
 
 std::string score_to_json(const GridScore& s) {
@@ -84,7 +107,8 @@ std::string score_to_json(const GridScore& s) {
       {"cells", s.cells},
       {"truly_occupied_anywhere", s.truly_occupied},
       {"bands", bands},
-      {"colour", s.colour ? to_json(*s.colour) : json(nullptr)}};
+      {"colour", s.colour ? to_json(*s.colour) : json(nullptr)},
+      {"traversable", s.traversable ? to_json(*s.traversable) : json(nullptr)}};
   return j.dump(2) + "\n";
 }
 

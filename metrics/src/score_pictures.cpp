@@ -4,15 +4,18 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <string>
+#include <utility>
 
 #include "evg/core/error.hpp"
+#include "evg/core/text.hpp"
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/image_io.hpp"
 
 namespace evg::metrics {
 namespace {
 
-constexpr std::array<std::array<std::uint8_t, 3>, kVerdictCount> kColours = {{
+constexpr std::array<Rgb8, kVerdictCount> kColours = {{
     {230, 25, 25},    // false free: red
     {255, 165, 0},    // missed: orange
     {30, 120, 255},   // false occupied: blue
@@ -25,17 +28,74 @@ constexpr const char* kNames[kVerdictCount] = {"false free",    "missed",       
                                                "true occupied", "unknown free", "true empty",
                                                "unobserved"};
 
-/// Paints the nx x ny verdict map (index i + nx j) as a picture with y up.
-ImageU8 paint(const std::vector<CellVerdict>& verdicts, int nx, int ny, int scale) {
+constexpr std::array<Rgb8, kTraversableVerdictCount> kTraversableColours = {{
+    {230, 25, 25},  // false traversable: red, as false free
+    {255, 165, 0},  // truly traversable, not called: orange, as missed
+    {40, 190, 70},  // truly traversable and called: green
+    {70, 70, 70},   // not traversable: dark grey
+    {0, 0, 0},      // unseen: black, as unobserved
+}};
+constexpr const char* kTraversableNames[kTraversableVerdictCount] = {
+    "false traversable", "traversable, not called", "traversable, called", "not traversable",
+    "unseen"};
+
+/// Paints the nx x ny verdict map (index i + nx j) as a picture with y up, verdict v in
+/// palette[v].
+template <class Verdict>
+ImageU8 paint(const std::vector<Verdict>& verdicts, int nx, int ny, int scale,
+              const Rgb8* palette) {
   ImageU8 image(nx * scale, ny * scale, 3);
   for (int y = 0; y < image.height; ++y) {
     const int j = ny - 1 - y / scale;
     for (int x = 0; x < image.width; ++x) {
-      const auto& rgb = kColours[int(verdicts[std::size_t(x / scale) + std::size_t(nx) * j])];
+      const Rgb8& rgb = palette[int(verdicts[std::size_t(x / scale) + std::size_t(nx) * j])];
       for (int c = 0; c < 3; ++c) image.at(x, y, c) = rgb[c];
     }
   }
   return image;
+}
+
+/// A picture's colour key: one row per colour (a framed swatch and its name, most severe
+/// first).
+struct Key {
+  std::string title;  ///< what the picture shows
+  const Rgb8* colours;
+  const char* const* names;
+  int count;
+};
+
+Key cell_key(std::string title) {
+  return {std::move(title), kColours.data(), kNames, kVerdictCount};
+}
+
+/// `map` under its key, the canvas widened where the names need it. The map keeps the bottom
+/// left corner, so pixel (x, height - 1 - y) still shows cell row y at scale 1.
+ImageU8 with_key(const ImageU8& map, const Key& key) {
+  constexpr int kMargin = 3, kRow = 11, kSwatch = 9, kGap = 4;
+  constexpr Rgb8 kBackground = {200, 200, 200}, kInk = {0, 0, 0};
+  int key_width = 2 * kMargin + text_width(key.title);
+  for (int v = 0; v < key.count; ++v)
+    key_width = std::max(key_width, 2 * kMargin + kSwatch + kGap + text_width(key.names[v]));
+  const int key_height = 2 * kMargin + (key.count + 1) * kRow;
+  ImageU8 out(std::max(map.width, key_width), key_height + map.height, 3);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x)
+      for (int c = 0; c < 3; ++c) out.at(x, y, c) = kBackground[std::size_t(c)];
+  draw_text(out, kMargin, kMargin + 1, key.title, 1, kInk);
+  for (int v = 0; v < key.count; ++v) {
+    const int top = kMargin + (v + 1) * kRow;
+    for (int y = 0; y < kSwatch; ++y)
+      for (int x = 0; x < kSwatch; ++x) {
+        const bool frame = x == 0 || y == 0 || x == kSwatch - 1 || y == kSwatch - 1;
+        for (int c = 0; c < 3; ++c)
+          out.at(kMargin + x, top + y, c) = frame ? kInk[std::size_t(c)] : key.colours[v][c];
+      }
+    draw_text(out, kMargin + kSwatch + kGap, top + 1, key.names[v], 1, kInk);
+  }
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x)
+      for (int c = 0; c < 3; ++c) out.at(x, key_height + y, c) = map.at(x, y, c);
+  return out;
 }
 
 int layer_of(const GridSpec& s, double floor_z, double height_m) {
@@ -52,14 +112,27 @@ std::string slice_name(double height_m) {
   return name;
 }
 
-void write_key(const std::string& path) {
+/// One picture's key: a title line, "R G B  name" per colour, most severe first, a note.
+void write_key_section(std::ostream& out, const char* title, const Rgb8* colours,
+                       const char* const* names, int count, const char* note) {
+  out << "# " << title << ": colour key (R G B), most severe first\n";
+  for (int v = 0; v < count; ++v)
+    out << int(colours[v][0]) << " " << int(colours[v][1]) << " " << int(colours[v][2]) << "  "
+        << names[v] << "\n";
+  out << "# " << note << "\n";
+}
+
+void write_key(const std::string& path, bool with_traversable) {
   io::write_atomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp);
-    out << "# evgrid score pictures: colour key (R G B), most severe first\n";
-    for (int v = 0; v < kVerdictCount; ++v)
-      out << int(kColours[v][0]) << " " << int(kColours[v][1]) << " " << int(kColours[v][2]) << "  "
-          << kNames[v] << "\n";
-    out << "# plan.png: most severe cell of each column; slices: one z layer. x right, y up.\n";
+    write_key_section(out, "evgrid score pictures", kColours.data(), kNames, kVerdictCount,
+                      "plan.png: most severe cell of each column; slices: one z layer. x right, "
+                      "y up.");
+    if (with_traversable)
+      write_key_section(out, "traversable.png", kTraversableColours.data(), kTraversableNames,
+                        kTraversableVerdictCount,
+                        "the robot's footprint column at each column's centre (docs/metrics.md). "
+                        "x right, y up.");
     if (!out.flush()) throw IoError(path, "write failed");
   });
 }
@@ -108,7 +181,7 @@ ImageU8 plan_picture(const DenseGrid<std::uint8_t>& classes, const DenseGrid<std
         w = std::min(w, verdict_of(classes[n], truth[n]));
       }
   }
-  return paint(worst, nx, ny, params.pixels_per_cell);
+  return paint(worst, nx, ny, params.pixels_per_cell, kColours.data());
 }
 
 ImageU8 slice_picture(const DenseGrid<std::uint8_t>& classes, const DenseGrid<std::uint8_t>& truth,
@@ -126,27 +199,56 @@ ImageU8 slice_picture(const DenseGrid<std::uint8_t>& classes, const DenseGrid<st
       const std::size_t n = s.linear(CellIndex(i, j, k));
       v[std::size_t(i) + std::size_t(nx) * j] = verdict_of(classes[n], truth[n]);
     }
-  return paint(v, nx, ny, pixels_per_cell);
+  return paint(v, nx, ny, pixels_per_cell, kColours.data());
+}
+
+std::array<std::uint8_t, 3> traversable_colour(TraversableVerdict v) {
+  return kTraversableColours[int(v)];
+}
+const char* traversable_verdict_name(TraversableVerdict v) { return kTraversableNames[int(v)]; }
+
+ImageU8 traversable_picture(const TraversableScore& t, const GridSpec& spec, int pixels_per_cell) {
+  const int nx = spec.dims.x(), ny = spec.dims.y();
+  if (t.plan.size() != std::size_t(nx) * ny)
+    throw ShapeError("traversable picture: the plan does not match the grid's columns");
+  return paint(t.plan, nx, ny, pixels_per_cell, kTraversableColours.data());
 }
 
 std::vector<std::string> write_score_pictures(const std::string& dir,
                                               const DenseGrid<std::uint8_t>& classes,
                                               const DenseGrid<std::uint8_t>& truth, double floor_z,
-                                              const PictureParams& params) {
+                                              const PictureParams& params,
+                                              const TraversableScore* traversable) {
   params.validate();
   // Render everything first so a bad slice height fails before any file is touched.
   std::vector<std::pair<std::string, ImageU8>> pictures;
-  pictures.emplace_back("plan.png", plan_picture(classes, truth, floor_z, params));
-  for (double h : params.slice_heights_m)
-    pictures.emplace_back(slice_name(h),
-                          slice_picture(classes, truth, floor_z, h, params.pixels_per_cell));
+  // Each file carries its key above the map (key.txt repeats them as numbers).
+  char title[96];
+  std::snprintf(title, sizeof title, "plan: worst cell %.2f-%.2f m up", params.plan_min_height_m,
+                params.plan_max_height_m);
+  pictures.emplace_back("plan.png",
+                        with_key(plan_picture(classes, truth, floor_z, params), cell_key(title)));
+  for (double h : params.slice_heights_m) {
+    std::snprintf(title, sizeof title, "slice %.2f m up", h);
+    pictures.emplace_back(
+        slice_name(h), with_key(slice_picture(classes, truth, floor_z, h, params.pixels_per_cell),
+                                cell_key(title)));
+  }
+  if (traversable) {
+    std::snprintf(title, sizeof title, "robot %.2f m tall, radius %.2f m",
+                  traversable->robot.height_m, traversable->robot.radius_m);
+    pictures.emplace_back(
+        "traversable.png",
+        with_key(traversable_picture(*traversable, classes.spec(), params.pixels_per_cell),
+                 {title, kTraversableColours.data(), kTraversableNames, kTraversableVerdictCount}));
+  }
   io::StagingDir staging(dir);
   std::vector<std::string> written;
   for (const auto& [name, image] : pictures) {
     io::write_png(staging.path() + "/" + name, image);
     written.push_back(dir + "/" + name);
   }
-  write_key(staging.path() + "/key.txt");
+  write_key(staging.path() + "/key.txt", traversable != nullptr);
   written.push_back(dir + "/key.txt");
   staging.commit();
   return written;

@@ -79,6 +79,23 @@ void colour_line(std::ostringstream& o, const ColourScore& c) {
     << " without a true albedo\n";
 }
 
+void traversable_lines(std::ostringstream& o, const TraversableScore& t) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "\ntraversable floor for a robot %.3f m tall (from %.3f m), %.3f m in radius "
+                "[m^2]:\n",
+                t.robot.height_m, t.robot.clearance_m, t.robot.radius_m);
+  o << line;
+  std::snprintf(line, sizeof line,
+                "  truly %.4f, called and truly %.4f, truly but not called %.4f, recall %s\n"
+                "  FALSE TRAVERSABLE %.4f (called, an obstacle truly in the footprint); called "
+                "%.4f; seen %.4f\n",
+                t.area_m2(t.truly_traversable), t.area_m2(t.traversable_called),
+                t.area_m2(t.traversable_missed), number(t.recall()).c_str(),
+                t.area_m2(t.false_traversable), t.area_m2(t.called_traversable), t.area_m2(t.seen));
+  o << line;
+}
+
 std::string change_line(const MetricComparison& m) {
   std::ostringstream o;
   o << "  " << (m.band.empty() ? std::string() : m.band + " ") << m.metric << ": "
@@ -103,6 +120,7 @@ std::string format_score_table(const GridScore& s) {
   ratio_table(o, s);
   count_table(o, s);
   if (s.colour) colour_line(o, *s.colour);
+  if (s.traversable) traversable_lines(o, *s.traversable);
   return o.str();
 }
 

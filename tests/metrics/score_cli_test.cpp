@@ -89,5 +89,61 @@ TEST_F(ScoreCli, BadInputIsAClearErrorWithStatusTwo) {
   EXPECT_NE(read(log).find("knee"), std::string::npos) << read(log);
 }
 
+TEST_F(ScoreCli, TraversableBlockNeedsARobotHeight) {
+  const std::string log = tmp_.file("log");
+  // The fixture's data set has no ground view, so no rig height to default from.
+  ASSERT_EQ(evgrid("score " + tmp_.file("map.evg") + " --truth " + tmp_.file("data") + " --json " +
+                       tmp_.file("s.json"),
+                   log),
+            0)
+      << read(log);
+  EXPECT_NE(read(log).find("traversable: not scored"), std::string::npos) << read(log);
+  EXPECT_NE(read(tmp_.file("s.json")).find("\"traversable\": null"), std::string::npos);
+}
+
+TEST_F(ScoreCli, TraversableBlockWithGivenRobot) {
+  const std::string log = tmp_.file("log");
+  ASSERT_EQ(evgrid("score " + tmp_.file("map.evg") + " --truth " + tmp_.file("data") + " --json " +
+                       tmp_.file("s.json") + " --pictures " + tmp_.file("pics") +
+                       " --robot-height 0.3 --robot-radius 0.05",
+                   log),
+            0)
+      << read(log);
+  // The wall at i = 10, a 1-cell radius: centres i 1..8 and 12..18, j 1..14 (15 x 14 columns
+  // of 0.0025 m^2), all called so by a map that says the truth.
+  const std::string out = read(log);
+  EXPECT_NE(out.find("robot 0.300 m tall"), std::string::npos) << out;
+  EXPECT_NE(out.find("truly 0.5250, called and truly 0.5250"), std::string::npos) << out;
+  const std::string json = read(tmp_.file("s.json"));
+  for (const char* key : {"\"traversable\": {", "\"false_traversable_m2\": 0.0",
+                          "\"truly_traversable_m2\": 0.525", "\"recall\": 1.0"})
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  EXPECT_TRUE(std::filesystem::exists(tmp_.file("pics/traversable.png")));
+  EXPECT_NE(read(tmp_.file("pics/key.txt")).find("false traversable"), std::string::npos);
+}
+
+TEST_F(ScoreCli, TraversableRobotDefaultsToTheRigHeightPlusThirtyCentimetres) {
+  test::write_small_dataset(tmp_.file("data2"), truth_, nullptr, 0.0, {0.2, 0.2, 0.25});
+  const std::string log = tmp_.file("log");
+  ASSERT_EQ(evgrid("score " + tmp_.file("map.evg") + " --truth " + tmp_.file("data2"), log), 0)
+      << read(log);
+  EXPECT_NE(read(log).find("robot 0.500 m tall (from 0.020 m), 0.250 m in radius"),
+            std::string::npos)
+      << read(log);
+}
+
+TEST_F(ScoreCli, BadRobotIsStatusTwoNamingTheOption) {
+  const std::string log = tmp_.file("log");
+  const std::string base = "score " + tmp_.file("map.evg") + " --truth " + tmp_.file("data");
+  EXPECT_EQ(evgrid(base + " --robot-radius -0.1", log), 2);
+  EXPECT_NE(read(log).find("--robot-radius"), std::string::npos) << read(log);
+  EXPECT_EQ(evgrid(base + " --robot-height 0.3 --robot-radius 0.4", log), 2);  // grid 0.8 m wide
+  EXPECT_NE(read(log).find("--robot-radius"), std::string::npos) << read(log);
+  EXPECT_EQ(evgrid(base + " --robot-height 0.9", log), 2);  // the grid's top is at 0.55 m
+  EXPECT_NE(read(log).find("--robot-height"), std::string::npos) << read(log);
+  EXPECT_EQ(evgrid(base + " --robot-height 0.01", log), 2);
+  EXPECT_NE(read(log).find("--robot-height"), std::string::npos) << read(log);
+}
+
 }  // namespace
 }  // namespace evg::metrics

@@ -2,6 +2,7 @@
 // Small grids with known scores, and a minimal data set on disk holding one of them as truth.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "evg/core/grid.hpp"
 #include "evg/core/rig.hpp"
@@ -36,15 +37,25 @@ inline DenseGrid<float> evidence_of(const DenseGrid<std::uint8_t>& truth) {
   return e;
 }
 
-/// Writes DIR/dataset.json and DIR/truth/{truth.json, occupancy.evg[, albedo.evc]}.
+/// Writes DIR/dataset.json and DIR/truth/{truth.json, occupancy.evg[, albedo.evc]}, with one
+/// ground view (no images) per rig height [m above floor_z].
 inline void write_small_dataset(const std::string& dir, const DenseGrid<std::uint8_t>& truth,
-                                const io::SparseColours* albedo = nullptr, double floor_z = 0.0) {
+                                const io::SparseColours* albedo = nullptr, double floor_z = 0.0,
+                                const std::vector<double>& rig_heights_m = {}) {
   std::filesystem::create_directories(dir + "/truth");
   io::Dataset d;
   d.name = "metrics-test";
   d.grid = truth.spec();
   d.floor_z = floor_z;
   d.rig = make_equilateral_rig({});
+  for (double h : rig_heights_m) {
+    io::ViewRecord v;
+    v.id = "v" + std::to_string(d.views.size());
+    v.stop = int(d.views.size());
+    v.T_world_rig.translation() = Vec3(0.5, 0.4, floor_z + h);
+    v.plain.assign(d.rig.size(), "plain/" + v.id + ".png");
+    d.views.push_back(v);
+  }
   io::write_dataset(dir, d);
   io::DatasetTruth t;
   t.rig = d.rig;

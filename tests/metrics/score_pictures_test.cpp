@@ -84,6 +84,42 @@ TEST(ScorePictures, WritesPlanSlicesAndKey) {
   EXPECT_FALSE(std::filesystem::exists(tmp.file("pics.partial")));
 }
 
+/// The colours found above the map (the key) of a written picture whose map has map_height rows.
+std::set<std::array<std::uint8_t, 3>> key_colours(const ImageU8& im, int map_height) {
+  std::set<std::array<std::uint8_t, 3>> found;
+  for (int y = 0; y < im.height - map_height; ++y)
+    for (int x = 0; x < im.width; ++x) found.insert(pixel(im, x, y));
+  return found;
+}
+
+TEST(ScorePictures, EveryWrittenPictureCarriesItsKey) {
+  evg::test::TempDir tmp;
+  const auto truth = wall_truth();
+  const auto classes = classify(evidence_of(truth), {});
+  RobotParams robot;
+  robot.height_m = 0.3;
+  robot.radius_m = 0.05;
+  const TraversableScore t = score_traversable(classes, truth, 0.0, robot);
+  PictureParams p;
+  p.slice_heights_m = {0.1};
+  p.pixels_per_cell = 2;
+  write_score_pictures(tmp.file("pics"), classes, truth, 0.0, p, &t);
+  for (const char* name : {"plan.png", "slice_0.10m.png"}) {
+    const ImageU8 im = io::read_image_u8(tmp.file("pics/") + name);
+    ASSERT_GT(im.height, 32) << name;  // 16 rows of cells at scale 2, and the key above
+    const auto key = key_colours(im, 32);
+    for (int v = 0; v < kVerdictCount; ++v)
+      EXPECT_TRUE(key.count(verdict_colour(CellVerdict(v)))) << name << " " << v;
+    EXPECT_EQ(cell_pixel(im, 10, 2, 2), verdict_colour(CellVerdict::kTrueOccupied)) << name;
+  }
+  const ImageU8 im = io::read_image_u8(tmp.file("pics/traversable.png"));
+  const auto key = key_colours(im, 32);
+  for (int v = 0; v < kTraversableVerdictCount; ++v)
+    EXPECT_TRUE(key.count(traversable_colour(TraversableVerdict(v)))) << v;
+  EXPECT_EQ(cell_pixel(im, 10, 5, 2), traversable_colour(TraversableVerdict::kNotTraversable));
+  EXPECT_EQ(cell_pixel(im, 5, 5, 2), traversable_colour(TraversableVerdict::kCalled));
+}
+
 TEST(ScorePictures, SliceOutsideTheGridIsAnInputErrorAndWritesNothing) {
   evg::test::TempDir tmp;
   const auto truth = wall_truth();

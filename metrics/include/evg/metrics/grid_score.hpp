@@ -10,6 +10,7 @@
 
 #include "evg/core/grid.hpp"
 #include "evg/core/progress.hpp"
+#include "evg/metrics/traversable.hpp"
 
 namespace evg::metrics {
 
@@ -26,6 +27,7 @@ struct HeightBand {
 struct ScoreParams {
   Thresholds thresholds;                            ///< log-odds Two Thresholds
   std::vector<HeightBand> bands = default_bands();  ///< scored besides "all"
+  std::optional<RobotParams> robot;                 ///< the traversable floor, when set
   void validate() const;  ///< throws InputError (bad thresholds, empty or repeated band names)
 };
 
@@ -98,7 +100,8 @@ struct GridScore {
   std::uint64_t truly_occupied = 0;  ///< anywhere, observed or not
   std::vector<BandScore> bands;      ///< "all" first, then ScoreParams::bands in order
   std::optional<ColourScore> colour;
-  std::string grid_path, dataset_dir;  ///< provenance, for the JSON
+  std::optional<TraversableScore> traversable;  ///< when ScoreParams::robot was set
+  std::string grid_path, dataset_dir;           ///< provenance, for the JSON
 };
 
 /// The Two Thresholds applied to every cell: a grid of CellClass values.

@@ -6,6 +6,7 @@
 
 #include "evg/core/grid.hpp"
 #include "evg/core/progress.hpp"
+#include "evg/io/dataset.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/metrics/grid_score.hpp"
 
@@ -16,7 +17,10 @@ using io::colour_companion_path;
 
 struct ScoreInputs {
   std::string grid_path, dataset_dir;
-  double floor_z = 0.0;                           ///< [m]
+  double floor_z = 0.0;  ///< [m]
+  /// Median height of the ground views' reported rig poses above floor_z [m]; nullopt when
+  /// the data set has no ground view.
+  std::optional<double> rig_height_m;
   DenseGrid<std::uint8_t> classes;                ///< CellClass per cell
   DenseGrid<std::uint8_t> truth;                  ///< TruthFlags per cell
   std::optional<io::SparseColours> grid_colours;  ///< when the companion file exists
@@ -38,7 +42,11 @@ struct ScoreInputs {
                                         const io::SparseColours& grid_colours,
                                         const io::SparseColours& albedo);
 
-/// score_classes() plus the colour score (when the grid carries colour) and provenance.
+/// The ground views' median rig height above floor_z [m], nullopt without ground views.
+[[nodiscard]] std::optional<double> rig_height_above_floor(const io::Dataset& dataset);
+
+/// score_classes() plus the colour score (when the grid carries colour), the traversable
+/// floor (when params.robot is set) and provenance.
 [[nodiscard]] GridScore score(const ScoreInputs& inputs, const ScoreParams& params,
                               const ProgressFn& progress = {});
 

@@ -8,6 +8,7 @@
 
 #include "evg/core/grid.hpp"
 #include "evg/core/image.hpp"
+#include "evg/metrics/traversable.hpp"
 
 namespace evg::metrics {
 
@@ -46,11 +47,21 @@ struct PictureParams {
                                     const DenseGrid<std::uint8_t>& truth, double floor_z,
                                     double height_m, int pixels_per_cell);
 
-/// Writes plan.png, slice_<h>m.png per height and key.txt into dir (built under a staging
-/// name, then swapped into place). Returns the paths written. Throws ShapeError / InputError.
+[[nodiscard]] std::array<std::uint8_t, 3> traversable_colour(TraversableVerdict v);
+[[nodiscard]] const char* traversable_verdict_name(TraversableVerdict v);
+
+/// The traversable plan (x right, y up), one pixel block per column. Throws ShapeError when the
+/// plan does not have spec's columns.
+[[nodiscard]] ImageU8 traversable_picture(const TraversableScore& traversable, const GridSpec& spec,
+                                          int pixels_per_cell);
+
+/// Writes plan.png, slice_<h>m.png per height, traversable.png (when `traversable` is given)
+/// and key.txt into dir (built under a staging name, then swapped into place). Returns the
+/// paths written. Throws ShapeError / InputError.
 std::vector<std::string> write_score_pictures(const std::string& dir,
                                               const DenseGrid<std::uint8_t>& classes,
                                               const DenseGrid<std::uint8_t>& truth, double floor_z,
-                                              const PictureParams& params);
+                                              const PictureParams& params,
+                                              const TraversableScore* traversable = nullptr);
 
 }  // namespace evg::metrics

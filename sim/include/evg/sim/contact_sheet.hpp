@@ -6,17 +6,13 @@
 #include <vector>
 
 #include "evg/core/image.hpp"
+#include "evg/core/text.hpp"
 
 namespace evg::sim {
 
-/// Width of `text` drawn at `scale` [px] (5 x 7 glyphs on a 6 px advance, times scale).
-[[nodiscard]] int text_width(const std::string& text, int scale = 1);
-
-/// Draws `text` into a 3-channel image with a built-in 5 x 7 bitmap font (upper case, digits,
-/// a little punctuation; lower case drawn as upper case, anything else as '?'), top left at
-/// (x, y), clipped to the image.
-void draw_text(ImageU8& rgb, int x, int y, const std::string& text, int scale = 1,
-               Rgb8 colour = {255, 255, 255});
+// The bitmap font lives in evg::core (evg/core/text.hpp) so score pictures can label too.
+using evg::draw_text;
+using evg::text_width;
 
 /// Any 1- or 3-channel image box-filtered down by the smallest integer factor that fits
 /// w x h, centred on a dark w x h RGB tile. An empty image gives a plain grey tile.

@@ -1,9 +1,10 @@
-// The 5 x 7 bitmap font of the contact sheets: one byte per row, bit 4 the leftmost column.
+// The 5 x 7 bitmap font of labelled pictures (contact sheets, score picture keys): one byte per
+// row, bit 4 the leftmost column.
+#include "evg/core/text.hpp"
+
 #include <cctype>
 
-#include "evg/sim/contact_sheet.hpp"
-
-namespace evg::sim {
+namespace evg {
 namespace {
 
 struct Glyph {
@@ -94,4 +95,4 @@ void draw_text(ImageU8& rgb, int x, int y, const std::string& text, int scale, R
   }
 }
 
-}  // namespace evg::sim
+}  // namespace evg
