@@ -12,7 +12,7 @@
 namespace evg::metrics {
 namespace {
 
-// Heights that meet a cell face to within this count as on the face, not across it [m].
+// Heights within this of the grid's top or bottom face count as on it [m].
 constexpr double kFaceTolerance = 1e-6;
 
 std::string metres(double v) {
@@ -91,14 +91,18 @@ void RobotParams::validate(const GridSpec& spec, double floor_z) const {
                      "reaches above the grid's top, " + metres(top) + " above the floor");
   if (floor_z + clearance_m < spec.origin.z() - kFaceTolerance)
     throw InputError("robot", 0, "clearance_m", "the robot's bottom lies below the grid");
+  const auto [first, last] = robot_layers(spec, floor_z, *this);
+  if (first > last)
+    throw InputError("--robot-height", 0, std::to_string(height_m),
+                     "the robot's column holds no layer centre of the grid");
 }
 
 std::pair<int, int> robot_layers(const GridSpec& s, double floor_z, const RobotParams& robot) {
-  const double bottom = floor_z + robot.clearance_m, top = floor_z + robot.height_m;
   int first = s.dims.z(), last = -1;
   for (int k = 0; k < s.dims.z(); ++k) {
-    const double lo = s.origin.z() + k * s.cell_size, hi = lo + s.cell_size;
-    if (hi > bottom + kFaceTolerance && lo < top - kFaceTolerance) {
+    // By the layer's centre, as the height bands count cells.
+    const double h = s.origin.z() + (k + 0.5) * s.cell_size - floor_z;
+    if (h >= robot.clearance_m && h < robot.height_m) {
       first = std::min(first, k);
       last = k;
     }

@@ -43,8 +43,7 @@ void add_box(DenseGrid<std::uint8_t>& t, CellIndex lo, CellIndex hi) {
       for (int i = lo.x(); i <= hi.x(); ++i) t.at(CellIndex(i, j, k)) |= kTruthOccupied;
 }
 
-/// Robot 0.4 m tall (layers 1..8: the first reaching above 0.02 m, the last starting below
-/// 0.4 m), 0.1 m = 2 cells in radius.
+/// Robot 0.4 m tall (layers 1..8, centres 0.025 to 0.375 m), 0.1 m = 2 cells in radius.
 RobotParams small_robot() {
   RobotParams r;
   r.height_m = 0.4;
@@ -60,10 +59,10 @@ TraversableScore score_of(const DenseGrid<std::uint8_t>& truth, const DenseGrid<
 TEST(Traversable, RobotColumnCoversTheLayersItOverlaps) {
   EXPECT_EQ(robot_layers(room_spec(), 0.0, small_robot()), std::make_pair(1, 8));
   RobotParams taller = small_robot();
-  taller.height_m = 0.41;  // reaches 1 cm into layer 9
+  taller.height_m = 0.43;  // above layer 9's centre (0.425 m)
   EXPECT_EQ(robot_layers(room_spec(), 0.0, taller), std::make_pair(1, 9));
   RobotParams high_clearance = small_robot();
-  high_clearance.clearance_m = 0.05;  // layer 1 ends at 0.05 m: no longer part of the column
+  high_clearance.clearance_m = 0.03;  // above layer 1's centre (0.025 m)
   EXPECT_EQ(robot_layers(room_spec(), 0.0, high_clearance), std::make_pair(2, 8));
 }
 
@@ -200,6 +199,8 @@ TEST(Traversable, RejectsBadRobots) {
   expect_key(r, "--robot-radius");
   r = small_robot();
   r.height_m = 0.02;  // not above the clearance
+  expect_key(r, "--robot-height");
+  r.height_m = 0.024;  // above the clearance, but below layer 1's centre
   expect_key(r, "--robot-height");
   r.height_m = 0.8;  // above the grid's top at 0.75 m
   expect_key(r, "--robot-height");

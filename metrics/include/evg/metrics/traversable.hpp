@@ -18,8 +18,8 @@ struct RobotParams {
   /// Throws InputError naming --robot-height / --robot-radius when a value is not finite, the
   /// radius is negative or the height not above the clearance.
   void validate_values() const;
-  /// validate_values(), and also when the footprint is not smaller than the grid or the column
-  /// [floor_z + clearance, floor_z + height] leaves the grid.
+  /// validate_values(), and also when the footprint is not smaller than the grid, the column
+  /// [floor_z + clearance, floor_z + height] leaves the grid or holds no layer centre.
   void validate(const GridSpec& spec, double floor_z) const;
 };
 
@@ -56,8 +56,9 @@ struct TraversableScore {
   [[nodiscard]] std::optional<double> recall() const;
 };
 
-/// The z layers the robot's column overlaps: those reaching above floor_z + clearance and
-/// starting below floor_z + height. {first, last}, inclusive.
+/// The z layers of the robot's column: those whose centre lies at a height h above floor_z with
+/// clearance <= h < height (the height bands' rule). {first, last}, inclusive; first > last
+/// when there is none.
 [[nodiscard]] std::pair<int, int> robot_layers(const GridSpec& spec, double floor_z,
                                                const RobotParams& robot);
 
