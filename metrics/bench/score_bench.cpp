@@ -1,5 +1,5 @@
 // Scoring speed: the exact EDT against its brute-force reference (side by side, same grid),
-// and a full 512 x 512 x 128 hallway-like grid classified and scored.
+// a full 512 x 512 x 128 hallway-like grid classified and scored, and its traversable floor.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -90,9 +90,19 @@ void BM_ClassifyAndScoreFull(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * truth.size());
 }
 
+/// The traversable floor of the default robot (0.8 m, radius 0.25 m = 12.5 cells of 2 cm).
+void BM_TraversableFull(benchmark::State& state) {
+  const auto truth = hallway_truth(CellIndex(512, 512, 128));
+  const auto classes = evg::metrics::classify(noisy_evidence(truth), {});
+  for (auto _ : state)
+    benchmark::DoNotOptimize(evg::metrics::score_traversable(classes, truth, 0.0, {}));
+  state.SetItemsProcessed(state.iterations() * truth.size());
+}
+
 }  // namespace
 
 BENCHMARK(BM_EdtFast)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdtReference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdtFull)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_ClassifyAndScoreFull)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_TraversableFull)->Unit(benchmark::kMillisecond)->Iterations(3);
