@@ -27,7 +27,8 @@ struct ScoreOptions {
   std::vector<double> slices;  ///< [m above floor]
   Thresholds thresholds;
   int picture_scale = 1;
-  double robot_height = 0.0, robot_radius = 0.0;  ///< [m], where given
+  double robot_height = 0.0, robot_radius = 0.0;                ///< [m], where given
+  double robot_clearance = metrics::RobotParams{}.clearance_m;  ///< [m]
   bool robot_height_given = false, robot_radius_given = false;
   std::string ranges;  ///< stereo ranges file (.evr): the --ranges mode
 };
@@ -73,6 +74,7 @@ metrics::RobotParams given_robot(const ScoreOptions& o) {
   metrics::RobotParams robot;
   if (o.robot_height_given) robot.height_m = o.robot_height;
   if (o.robot_radius_given) robot.radius_m = o.robot_radius;
+  robot.clearance_m = o.robot_clearance;
   return robot;
 }
 
@@ -182,6 +184,9 @@ void setup(CLI::App& sub) {
   auto* height = sub.add_option("--robot-height", o->robot_height,
                                 "traversable floor: robot height above the floor [m] "
                                 "(default: the rig height + 0.3)");
+  sub.add_option("--robot-clearance", o->robot_clearance,
+                 "traversable floor: robot bottom above the floor [m]")
+      ->capture_default_str();
   auto* radius = sub.add_option("--robot-radius", o->robot_radius,
                                 "traversable floor: robot footprint radius [m] (default 0.25)");
   sub.callback([o, height, radius] {

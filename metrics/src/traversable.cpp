@@ -73,7 +73,8 @@ void RobotParams::validate_values() const {
   if (!std::isfinite(radius_m) || radius_m < 0.0)
     throw InputError("--robot-radius", 0, std::to_string(radius_m), "must be zero or positive");
   if (!std::isfinite(clearance_m) || clearance_m < 0.0)
-    throw InputError("robot", 0, "clearance_m", "must be zero or positive");
+    throw InputError("--robot-clearance", 0, std::to_string(clearance_m),
+                     "must be zero or positive");
   if (!std::isfinite(height_m) || !(height_m > clearance_m))
     throw InputError("--robot-height", 0, std::to_string(height_m),
                      "must be above the robot's clearance of " + metres(clearance_m));
@@ -90,7 +91,8 @@ void RobotParams::validate(const GridSpec& spec, double floor_z) const {
     throw InputError("--robot-height", 0, std::to_string(height_m),
                      "reaches above the grid's top, " + metres(top) + " above the floor");
   if (floor_z + clearance_m < spec.origin.z() - kFaceTolerance)
-    throw InputError("robot", 0, "clearance_m", "the robot's bottom lies below the grid");
+    throw InputError("--robot-clearance", 0, std::to_string(clearance_m),
+                     "the robot's bottom lies below the grid");
   const auto [first, last] = robot_layers(spec, floor_z, *this);
   if (first > last)
     throw InputError("--robot-height", 0, std::to_string(height_m),

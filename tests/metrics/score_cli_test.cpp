@@ -112,7 +112,7 @@ TEST_F(ScoreCli, TraversableBlockWithGivenRobot) {
   // The wall at i = 10, a 1-cell radius: centres i 1..8 and 12..18, j 1..14 (15 x 14 columns
   // of 0.0025 m^2), all called so by a map that says the truth.
   const std::string out = read(log);
-  EXPECT_NE(out.find("robot 0.300 m tall"), std::string::npos) << out;
+  EXPECT_NE(out.find("robot 0.300 m tall (from 0.020 m)"), std::string::npos) << out;
   EXPECT_NE(out.find("truly 0.5250, called and truly 0.5250"), std::string::npos) << out;
   const std::string json = read(tmp_.file("s.json"));
   for (const char* key : {"\"traversable\": {", "\"false_traversable_m2\": 0.0",
@@ -120,6 +120,12 @@ TEST_F(ScoreCli, TraversableBlockWithGivenRobot) {
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   EXPECT_TRUE(std::filesystem::exists(tmp_.file("pics/traversable.png")));
   EXPECT_NE(read(tmp_.file("pics/key.txt")).find("false traversable"), std::string::npos);
+  ASSERT_EQ(evgrid("score " + tmp_.file("map.evg") + " --truth " + tmp_.file("data") +
+                       " --robot-height 0.3 --robot-clearance 0.1",
+                   log),
+            0)
+      << read(log);
+  EXPECT_NE(read(log).find("robot 0.300 m tall (from 0.100 m)"), std::string::npos) << read(log);
 }
 
 TEST_F(ScoreCli, TraversableRobotDefaultsToTheRigHeightPlusThirtyCentimetres) {
@@ -143,6 +149,8 @@ TEST_F(ScoreCli, BadRobotIsStatusTwoNamingTheOption) {
   EXPECT_NE(read(log).find("--robot-height"), std::string::npos) << read(log);
   EXPECT_EQ(evgrid(base + " --robot-height 0.01", log), 2);
   EXPECT_NE(read(log).find("--robot-height"), std::string::npos) << read(log);
+  EXPECT_EQ(evgrid(base + " --robot-height 0.3 --robot-clearance -0.01", log), 2);
+  EXPECT_NE(read(log).find("--robot-clearance"), std::string::npos) << read(log);
 }
 
 }  // namespace

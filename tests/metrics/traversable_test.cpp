@@ -207,6 +207,9 @@ TEST(Traversable, RejectsBadRobots) {
   r.height_m = std::nan("");
   expect_key(r, "--robot-height");
   r = small_robot();
+  r.clearance_m = -0.01;
+  expect_key(r, "--robot-clearance");
+  r = small_robot();
   r.height_m = 0.75;  // exactly the top
   EXPECT_NO_THROW(r.validate(s, 0.0));
 }
