@@ -128,8 +128,8 @@ void score_grid(const ScoreOptions& o) {
     const auto written =
         metrics::write_score_pictures(o.pictures, inputs.classes, inputs.truth, inputs.floor_z,
                                       pictures, score.traversable ? &*score.traversable : nullptr);
-    std::printf("wrote %zu files into %s (colour key in key.txt)\n", written.size(),
-                o.pictures.c_str());
+    std::printf("wrote %zu files into %s (each picture carries its colour key; key.txt too)\n",
+                written.size(), o.pictures.c_str());
   }
   if (!o.baseline.empty()) compare_with_baseline(score, o);
 }
