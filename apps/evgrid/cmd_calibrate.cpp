@@ -1,11 +1,17 @@
 // evgrid calibrate: refine a data set's reported rig calibration from its own textured images
-// (trinocular self-calibration, docs/calibration.md) and write it as a calibration file that
+// (trinocular self-calibration, docs/calibration.md), fit each camera's colour gammas against
+// the reference camera from the plain images, and write both as a calibration file that
 // `stereo`, `map`, `render` and `learn` take with --calibration.
 #include <cstdio>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "evg/calibrate/colour_calibration.hpp"
 #include "evg/calibrate/self_calibration.hpp"
+#include "evg/core/error.hpp"
+#include "evg/io/atomic_file.hpp"
 #include "evg/io/calibration_io.hpp"
 #include "output_guard.hpp"
 #include "terminal.hpp"
@@ -14,9 +20,62 @@ namespace evg::app {
 namespace {
 
 struct CalibrateArgs {
-  std::string dataset_dir, out;
+  std::string dataset_dir, out, colour_samples;
   mapper::SelfCalibrationParams params;
+  mapper::ColourCalibrationParams colour;
+  bool no_colour = false;
 };
+
+/// Most pairs per camera and channel in the --colour-samples file (evenly thinned): enough for
+/// a plot.
+constexpr std::size_t kPlotPairs = 4000;
+
+// The samples behind the fit, for scripts/plot-colour-gamma: per camera and channel, pairs of
+// [reference, other] in grey levels.
+void write_colour_samples(const std::string& path, const io::Dataset& dataset,
+                          const mapper::ColourFit& fit) {
+  using nlohmann::json;
+  json cameras = json::array();
+  for (std::size_t c = 0; c < fit.samples.size(); ++c) {
+    json channels = json::array();
+    for (const auto& pairs : fit.samples[c]) {
+      json list = json::array();
+      const std::size_t step = pairs.size() / kPlotPairs + 1;
+      for (std::size_t i = 0; i < pairs.size(); i += step)
+        list.push_back({std::round(pairs[i].reference * 25500.0) / 100.0,
+                        std::round(pairs[i].other * 25500.0) / 100.0});
+      channels.push_back(list);
+    }
+    const Vec3& g = fit.calibration.gamma[c];
+    cameras.push_back({{"name", dataset.rig.cameras[c].name},
+                       {"gamma", {g[0], g[1], g[2]}},
+                       {"samples", fit.calibration.samples[c]},
+                       {"pairs_grey", channels}});
+  }
+  const json j = {{"format", "evgrid-colour-samples"},
+                  {"dataset", dataset.name},
+                  {"reference_camera", fit.calibration.reference_camera},
+                  {"views", fit.calibration.views},
+                  {"cameras", cameras}};
+  io::write_atomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp);
+    out << j.dump() << "\n";
+    if (!out.flush()) throw IoError(path, "write failed");
+  });
+}
+
+void print_colour(const io::ColourCalibration& k, const Rig& rig) {
+  std::printf("colour gammas against %s from %d views (c' = 1 - (1 - c)^gamma):\n",
+              rig.cameras[std::size_t(k.reference_camera)].name.c_str(), k.views);
+  std::printf("camera   gamma R  gamma G  gamma B   samples R/G/B          rms R/G/B [grey]\n");
+  for (std::size_t c = 0; c < k.gamma.size(); ++c) {
+    if (int(c) == k.reference_camera) continue;
+    std::printf("%-8s %7.4f  %7.4f  %7.4f   %6d %6d %6d   %5.2f %5.2f %5.2f\n",
+                rig.cameras[c].name.c_str(), k.gamma[c][0], k.gamma[c][1], k.gamma[c][2],
+                k.samples[c][0], k.samples[c][1], k.samples[c][2], k.rms_grey[c][0],
+                k.rms_grey[c][1], k.rms_grey[c][2]);
+  }
+}
 
 void print_corrections(const mapper::RigRefinement& r, const Rig& rig) {
   std::printf(
@@ -29,7 +88,11 @@ void print_corrections(const mapper::RigRefinement& r, const Rig& rig) {
 }
 
 void run_calibrate(const CalibrateArgs& a) {
-  refuse_outputs_over_inputs({{"--out", a.out}}, {{"dataset", a.dataset_dir}});
+  refuse_outputs_over_inputs({{"--out", a.out}, {"--colour-samples", a.colour_samples}},
+                             {{"dataset", a.dataset_dir}});
+  if (a.no_colour && !a.colour_samples.empty())
+    throw InputError("calibrate", 0, "--colour-samples", "needs the colour fit (no --no-colour)");
+  a.colour.validate("calibrate");
   const io::Dataset dataset = io::read_dataset(a.dataset_dir);
   const mapper::SelfCalibration sc = mapper::self_calibrate(dataset, a.params, progress_printer());
   io::CalibrationFile file;
@@ -39,13 +102,20 @@ void run_calibrate(const CalibrateArgs& a) {
   file.rms_per_round_px = sc.rms_per_round_px;
   file.views = sc.views;
   file.observations = sc.refinement.observations;
+  mapper::ColourFit colour;
+  if (!a.no_colour) {
+    colour = mapper::calibrate_colour(dataset, file.rig, a.colour, progress_printer());
+    file.colour = colour.calibration;
+  }
   io::write_calibration(a.out, file);
+  if (!a.colour_samples.empty()) write_colour_samples(a.colour_samples, dataset, colour);
   std::printf("self-calibration from %d views, %d matches (%d inliers) in the last round\n",
               sc.views, sc.refinement.observations, sc.refinement.inliers);
   std::printf("robust reprojection RMS per round [px]:");
   for (double v : sc.rms_per_round_px) std::printf(" %.3f", v);
   std::printf("\n");
   print_corrections(sc.refinement, dataset.rig);
+  if (!a.no_colour) print_colour(file.colour, dataset.rig);
   std::printf("wrote %s\n", a.out.c_str());
 }
 
@@ -69,6 +139,18 @@ const RegisterCommand kCalibrate{
            ->capture_default_str();
        sub.add_option("--prior", p.prior_px, "prior width of each correction [px]")
            ->capture_default_str();
+       mapper::ColourCalibrationParams& k = a->colour;
+       sub.add_option("--colour-views", k.views, "views whose plain images the gammas are fit to")
+           ->capture_default_str();
+       sub.add_option("--colour-reference", k.reference_camera,
+                      "camera the others' colour is corrected to")
+           ->capture_default_str();
+       sub.add_option("--colour-max-std", k.max_patch_std_grey,
+                      "patches rougher than this hold an edge and are excised [grey levels]")
+           ->capture_default_str();
+       sub.add_flag("--no-colour", a->no_colour, "fit no colour gammas (the file says none)");
+       sub.add_option("--colour-samples", a->colour_samples,
+                      "also write the colour samples and fits as JSON (scripts/plot-colour-gamma)");
        sub.callback([a] { run_calibrate(*a); });
      }}};
 

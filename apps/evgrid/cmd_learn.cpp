@@ -23,6 +23,7 @@ namespace {
 
 struct LearnArgs {
   std::string calibration;
+  bool no_colour_correction = false;
   std::string dataset_dir, out, views, start_model, checkpoint, ranges, stereo_ranges, curve,
       params;
   std::string algorithm = "bobyqa";
@@ -126,7 +127,7 @@ void run_learn(const LearnArgs& a) {
                               {"--start", a.start_model},
                               {"--stereo-ranges", a.stereo_ranges}});
   const mapper::LearnOptions options = learn_options(a);
-  const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration);
+  const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const std::vector<std::size_t> views =
       a.views.empty() ? mapper::ground_views(ds) : mapper::parse_view_list(ds, a.views);
   const mapper::SensorModel start =
@@ -171,7 +172,7 @@ void setup(CLI::App& sub) {
   auto a = std::make_shared<LearnArgs>();
   sub.add_option("dataset", a->dataset_dir, "data set directory")->required();
   sub.add_option("--out", a->out, "learned sensor model (JSON)")->required();
-  add_calibration_option(sub, a->calibration);
+  add_calibration_option(sub, a->calibration, a->no_colour_correction);
   sub.add_option("--views", a->views, "learning views: indices, ranges a-b or ids");
   sub.add_option("--max-evals", a->max_evals, "criterion evaluations, resumed ones included");
   sub.add_flag("--resume", a->resume, "replay the checkpoint and continue");

@@ -23,6 +23,7 @@ struct MapArgs {
   std::string dataset_dir, out, model_path, views, save_model, ranges, calibration;
   std::string prior_probe = "off";
   std::string consistency = "on";
+  bool no_colour_correction = false;
 };
 
 bool on_off(const std::string& value, const std::string& key) {
@@ -77,7 +78,7 @@ void run_map(const MapArgs& a) {
                               {"--calibration", a.calibration},
                               {"--model", a.model_path},
                               {"--ranges", a.ranges}});
-  const io::Dataset dataset = read_dataset_calibrated(a.dataset_dir, a.calibration);
+  const io::Dataset dataset = read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const mapper::SensorModel model =
       a.model_path.empty() ? mapper::SensorModel() : mapper::load_sensor_model(a.model_path);
   mapper::MapOptions options;
@@ -111,7 +112,7 @@ const RegisterCommand kMap{
        auto a = std::make_shared<MapArgs>();
        sub.add_option("dataset", a->dataset_dir, "data set directory")->required();
        sub.add_option("--out", a->out, "grid file to write (.evg)")->required();
-       add_calibration_option(sub, a->calibration);
+       add_calibration_option(sub, a->calibration, a->no_colour_correction);
        sub.add_option("--model", a->model_path, "sensor model JSON (default: the hand-set model)");
        sub.add_option("--views", a->views,
                       "views to map: indices, ranges a-b or ids "

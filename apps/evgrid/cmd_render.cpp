@@ -27,6 +27,7 @@ struct RenderArgs {
   std::vector<std::string> heights{"mouse", "knee", "eye"};
   float threshold = kOccupiedAbove;
   bool no_overhead = false;
+  bool no_colour_correction = false;
   int stride = 1, between = 1, width = 720, height = 300;
   double fps = 4.0;
 };
@@ -38,7 +39,7 @@ io::SparseColours colours_for(const RenderArgs& a, const DenseGrid<float>& grid)
     std::fprintf(stderr, "colours from %s\n", path.c_str());
     return io::read_colours(path);
   }
-  const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration);
+  const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   mapper::ColourSourceSelection sel;
   sel.include_overhead = !a.no_overhead;
   if (!a.views.empty())
@@ -89,7 +90,7 @@ void run_render(const RenderArgs& a) {
   if (!a.runthrough_dir.empty()) {
     if (a.dataset_dir.empty())
       throw InputError("", 0, "--runthrough", "needs --dataset for the traverse");
-    const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration);
+    const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
     for (const std::string& name : a.heights)
       runthroughs.push_back(mapper::traverse_standpoints(ds, height_of(name, {}), a.between));
   }
@@ -126,7 +127,7 @@ void setup(CLI::App& sub) {
   auto a = std::make_shared<RenderArgs>();
   sub.add_option("grid", a->grid_path, "evidence grid (.evg, float log-odds)")->required();
   sub.add_option("--dataset", a->dataset_dir, "colour from this data set's plain images");
-  add_calibration_option(sub, a->calibration);
+  add_calibration_option(sub, a->calibration, a->no_colour_correction);
   sub.add_option("--views", a->views, "ground views to colour from (default: all)");
   sub.add_flag("--no-overhead", a->no_overhead, "do not colour from the overhead views");
   sub.add_option("--colours", a->colours_path, "colour file (default: GRID's .colour.evc)");

@@ -21,6 +21,7 @@ struct StereoArgs {
   std::string dataset_dir, out, views, sectors_png, cameras, calibration;
   mapper::StereoParams params;
   bool no_fine = false, no_mean = false, square = false, mono = false;
+  bool no_colour_correction = false;
 };
 
 std::vector<int> parse_cameras(const std::string& list) {
@@ -63,7 +64,7 @@ void write_sector_picture(const mapper::StereoRanger& ranger, const io::Dataset&
 void run_stereo(const StereoArgs& a) {
   refuse_outputs_over_inputs({{"--out", a.out}, {"--sectors", a.sectors_png}},
                              {{"dataset", a.dataset_dir}, {"--calibration", a.calibration}});
-  const io::Dataset dataset = read_dataset_calibrated(a.dataset_dir, a.calibration);
+  const io::Dataset dataset = read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const mapper::StereoParams params = params_from(a);
   const std::vector<std::size_t> views =
       a.views.empty() ? mapper::ground_views(dataset) : mapper::parse_view_list(dataset, a.views);
@@ -128,7 +129,7 @@ const RegisterCommand kStereo{
        sub.add_option("--out", a->out, "ranges file to write (.evr)")->required();
        sub.add_option("--views", a->views,
                       "views: indices, ranges a-b or ids (default: all ground views)");
-       add_calibration_option(sub, a->calibration);
+       add_calibration_option(sub, a->calibration, a->no_colour_correction);
        sub.add_option("--sectors", a->sectors_png,
                       "write a PNG of the interest-camera assignment over the first view");
        add_params(sub, *a);

@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "evg/core/colour_gamma.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/read_limits.hpp"
@@ -26,17 +27,84 @@ json parse_file(const std::string& path) {
   }
 }
 
+json vec3s_to_json(const std::vector<Vec3>& v) {
+  json a = json::array();
+  for (const Vec3& x : v) a.push_back({x[0], x[1], x[2]});
+  return a;
+}
+
+json colour_to_json(const ColourCalibration& c) {
+  json samples = json::array();
+  for (const auto& s : c.samples) samples.push_back({s[0], s[1], s[2]});
+  return {{"reference_camera", c.reference_camera},
+          {"views", c.views},
+          {"gamma", vec3s_to_json(c.gamma)},
+          {"samples", samples},
+          {"rms_grey", vec3s_to_json(c.rms_grey)}};
+}
+
+// One triple per rig camera under colour.KEY.
+std::vector<std::vector<double>> triples(const json& colour, const char* key,
+                                         std::size_t cameras, const std::string& file) {
+  const json a = get<json>(colour, key, file, "colour");
+  const std::string where = std::string("colour.") + key;
+  if (!a.is_array() || a.size() != cameras)
+    throw InputError(file, 0, where, "needs one [r, g, b] per rig camera (" +
+                                         std::to_string(cameras) + ")");
+  std::vector<std::vector<double>> out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    if (!a[i].is_array() || a[i].size() != 3 || !a[i][0].is_number() || !a[i][1].is_number() ||
+        !a[i][2].is_number())
+      throw InputError(file, 0, at, "needs 3 numbers");
+    out.push_back({a[i][0].get<double>(), a[i][1].get<double>(), a[i][2].get<double>()});
+  }
+  return out;
+}
+
+ColourCalibration colour_from_json(const json& j, std::size_t cameras, const std::string& file) {
+  ColourCalibration c;
+  c.reference_camera = get<int>(j, "reference_camera", file, "colour");
+  if (c.reference_camera < 0 || std::size_t(c.reference_camera) >= cameras)
+    throw InputError(file, 0, "colour.reference_camera",
+                     std::to_string(c.reference_camera) + " is not a camera of the rig");
+  c.views = get<int>(j, "views", file, "colour");
+  for (const auto& g : triples(j, "gamma", cameras, file)) c.gamma.emplace_back(g[0], g[1], g[2]);
+  validate_colour_gammas(c.gamma, file, "colour.gamma");
+  if (c.gamma[std::size_t(c.reference_camera)] != Vec3(1, 1, 1))
+    throw InputError(file, 0, "colour.gamma[" + std::to_string(c.reference_camera) + "]",
+                     "the reference camera's gammas must be 1");
+  for (const auto& s : triples(j, "samples", cameras, file)) {
+    for (double v : s)
+      if (!(v >= 0 && v <= 2e9 && v == std::floor(v)))
+        throw InputError(file, 0, "colour.samples", "needs whole counts >= 0");
+    c.samples.push_back({int(s[0]), int(s[1]), int(s[2])});
+  }
+  for (const auto& r : triples(j, "rms_grey", cameras, file))
+    c.rms_grey.emplace_back(r[0], r[1], r[2]);
+  return c;
+}
+
 }  // namespace
 
 void write_calibration(const std::string& path, const CalibrationFile& c) {
-  const json j = {{"format", kFormat},
-                  {"schema_version", kCalibrationSchemaVersion},
-                  {"dataset", c.dataset},
-                  {"method", c.method},
-                  {"views", c.views},
-                  {"observations", c.observations},
-                  {"rms_per_round_px", c.rms_per_round_px},
-                  {"rig", detail::to_json(c.rig)}};
+  json j = {{"format", kFormat},
+            {"schema_version", kCalibrationSchemaVersion},
+            {"dataset", c.dataset},
+            {"method", c.method},
+            {"views", c.views},
+            {"observations", c.observations},
+            {"rms_per_round_px", c.rms_per_round_px},
+            {"rig", detail::to_json(c.rig)},
+            {"colour", nullptr}};  // null: no colour correction
+  if (!c.colour.empty()) {
+    const ColourCalibration& k = c.colour;
+    if (k.gamma.size() != c.rig.size() || k.samples.size() != c.rig.size() ||
+        k.rms_grey.size() != c.rig.size())
+      throw ShapeError("write_calibration: colour needs gamma, samples and rms_grey per camera");
+    validate_colour_gammas(k.gamma, path, "colour.gamma");
+    j["colour"] = colour_to_json(k);
+  }
   write_atomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp);
     out << j.dump(1) << "\n";
@@ -50,9 +118,9 @@ CalibrationFile read_calibration(const std::string& path) {
   if (get<std::string>(j, "format", path, "") != kFormat)
     throw InputError(path, 0, "format", std::string("is not '") + kFormat + "'");
   const int version = get<int>(j, "schema_version", path, "");
-  if (version != kCalibrationSchemaVersion)
+  if (version < 1 || version > kCalibrationSchemaVersion)
     throw InputError(path, 0, "schema_version",
-                     std::to_string(version) + " is not supported (this build reads " +
+                     std::to_string(version) + " is not supported (this build reads 1 to " +
                          std::to_string(kCalibrationSchemaVersion) + ")");
   CalibrationFile c;
   c.dataset = get<std::string>(j, "dataset", path, "");
@@ -62,10 +130,16 @@ CalibrationFile read_calibration(const std::string& path) {
   c.rms_per_round_px = get<std::vector<double>>(j, "rms_per_round_px", path, "");
   c.rig = detail::rig_from_json(get<json>(j, "rig", path, ""), path, "rig");
   for (const RigCamera& cam : c.rig.cameras) cam.model.validate(path + ": rig." + cam.name);
+  // Schema 1 files have no colour; in schema 2 the key is there, null when none was fitted.
+  if (version >= 2) {
+    const json colour = get<json>(j, "colour", path, "");
+    if (!colour.is_null()) c.colour = colour_from_json(colour, c.rig.size(), path);
+  }
   return c;
 }
 
-void apply_calibration(Dataset& dataset, const CalibrationFile& c, const std::string& file) {
+void apply_calibration(Dataset& dataset, const CalibrationFile& c, const std::string& file,
+                       bool colour) {
   if (c.rig.size() != dataset.rig.size())
     throw InputError(file, 0, "rig.cameras",
                      std::to_string(c.rig.size()) + " cameras, but the data set has " +
@@ -78,6 +152,7 @@ void apply_calibration(Dataset& dataset, const CalibrationFile& c, const std::st
                        "image size differs from the data set's");
   }
   dataset.rig = c.rig;
+  dataset.colour_gamma = colour ? c.colour.gamma : std::vector<Vec3>{};
 }
 
 std::string rig_to_json_text(const Rig& rig) { return detail::to_json(rig).dump(); }

@@ -5,24 +5,10 @@
 
 #include "evg/core/error.hpp"
 #include "evg/stereo/stereo.hpp"
+#include "pick_views.hpp"
 
 namespace evg::mapper {
 namespace {
-
-/// `count` ground views spread evenly over the run (all of them if there are fewer).
-std::vector<std::size_t> pick_views(const io::Dataset& dataset, int count) {
-  std::vector<std::size_t> ground;
-  for (std::size_t i = 0; i < dataset.views.size(); ++i)
-    if (dataset.views[i].kind == io::ViewKind::kGround && !dataset.views[i].textured.empty())
-      ground.push_back(i);
-  if (ground.empty())
-    throw InputError(dataset.path("dataset.json"), 0, "views",
-                     "no ground view with textured images to calibrate from");
-  std::vector<std::size_t> out;
-  const std::size_t n = std::min<std::size_t>(ground.size(), std::size_t(count));
-  for (std::size_t k = 0; k < n; ++k) out.push_back(ground[(2 * k + 1) * ground.size() / (2 * n)]);
-  return out;
-}
 
 std::vector<RigCorrespondence> gather(const io::Dataset& dataset, const Rig& rig,
                                       const std::vector<std::size_t>& views,
@@ -74,7 +60,7 @@ void SelfCalibrationParams::validate(const std::string& where) const {
 SelfCalibration self_calibrate(const io::Dataset& dataset, const SelfCalibrationParams& params,
                                const ProgressFn& progress) {
   params.validate();
-  const auto views = pick_views(dataset, params.views);
+  const auto views = detail::pick_views(dataset, params.views, false);
   SelfCalibration out;
   out.views = int(views.size());
   Rig rig = dataset.rig;

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "evg/colour/colour.hpp"
+#include "evg/core/colour_gamma.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
 
@@ -57,6 +58,8 @@ std::vector<ColourSource> load_colour_sources(const io::Dataset& dataset,
     s.image =
         io::read_camera_image(dataset.path(w.view->plain[w.camera]), w.view->id,
                               dataset.rig.cameras[w.camera].name, s.camera.width, s.camera.height);
+    if (!dataset.colour_gamma.empty())
+      correct_colour(s.image, dataset.colour_gamma.at(w.camera));
     const std::size_t n = ++done;
     if (!progress) return;
     std::lock_guard<std::mutex> lock(progress_mutex);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "evg/core/colour_gamma.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
 #include "matcher_kernel.hpp"
@@ -133,6 +134,7 @@ std::vector<ImageU8> read_textured_images(const io::Dataset& dataset, std::size_
     const RigCamera& rc = dataset.rig.cameras[cam];
     images[cam] = io::read_camera_image(dataset.path(v.textured[cam]), v.id, rc.name,
                                         rc.model.width, rc.model.height);
+    if (!dataset.colour_gamma.empty()) correct_colour(images[cam], dataset.colour_gamma.at(cam));
   }
   return images;
 }

@@ -1,7 +1,9 @@
 #pragma once
 // A calibration file: a rig (cameras, intrinsics, mount poses) that replaces a data set's
 // reported calibration, e.g. the one `evgrid calibrate` refines from the images
-// (docs/calibration.md). JSON, "format": "evgrid-calibration", "schema_version": 1.
+// (docs/calibration.md), and each camera's colour response relative to the reference camera.
+// JSON, "format": "evgrid-calibration", "schema_version": 2 (1: without the colour, still read).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -10,7 +12,18 @@
 
 namespace evg::io {
 
-inline constexpr int kCalibrationSchemaVersion = 1;
+inline constexpr int kCalibrationSchemaVersion = 2;
+
+/// The colour gammas of a calibration (docs/calibration.md, "Colour"): camera i shows
+/// 1 - (1 - c)^gamma[i][channel] where the reference camera shows c.
+struct ColourCalibration {
+  int reference_camera = 0;
+  int views = 0;                              ///< views the samples came from
+  std::vector<Vec3> gamma;                    ///< per rig camera, RGB; the reference's is 1
+  std::vector<std::array<int, 3>> samples;    ///< per camera and channel: samples fitted
+  std::vector<Vec3> rms_grey;                 ///< per camera and channel: fit residual [grey]
+  [[nodiscard]] bool empty() const { return gamma.empty(); }
+};
 
 struct CalibrationFile {
   std::string dataset;  ///< name of the data set it was made from
@@ -19,6 +32,7 @@ struct CalibrationFile {
   std::vector<double> rms_per_round_px;  ///< robust reprojection RMS per round [px]
   int views = 0;                         ///< views it was estimated from
   int observations = 0;                  ///< correspondences it was estimated from
+  ColourCalibration colour;              ///< empty in files of schema 1: no colour correction
 };
 
 /// Writes atomically. Throws evg::IoError.
@@ -27,10 +41,11 @@ void write_calibration(const std::string& path, const CalibrationFile& calibrati
 /// and key.
 [[nodiscard]] CalibrationFile read_calibration(const std::string& path);
 
-/// The data set's reported rig replaced by `calibration`'s. Throws evg::InputError naming
+/// The data set's reported rig replaced by `calibration`'s, and its images colour-corrected by
+/// the calibration's gammas when it has them and `colour` is true. Throws evg::InputError naming
 /// `file` if the camera count or an image size differs.
 void apply_calibration(Dataset& dataset, const CalibrationFile& calibration,
-                       const std::string& file);
+                       const std::string& file, bool colour = true);
 
 /// The rig as JSON text, and back (the form ranges files keep the rig they were made with).
 [[nodiscard]] std::string rig_to_json_text(const Rig& rig);

@@ -35,6 +35,10 @@ struct Dataset {
   double floor_z = 0.0;  ///< floor height in the world [m] (height bands start here)
   Rig rig;               ///< calibration as reported (with residual error)
   std::vector<ViewRecord> views;
+  /// Per rig camera, its colour response relative to the reference camera, which the mapper's
+  /// image readers correct (set from a calibration file, docs/calibration.md; not stored in
+  /// dataset.json). Empty: images are used as they are.
+  std::vector<Vec3> colour_gamma;
 
   std::string path(const std::string& relative) const { return root + "/" + relative; }
 };

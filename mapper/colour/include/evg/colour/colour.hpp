@@ -36,7 +36,8 @@ struct ColourSourceSelection {
   bool include_overhead = true;       ///< also load the overhead views
 };
 
-/// Reads the plain images of the selected views. Throws evg::InputError for an unknown view
+/// Reads the plain images of the selected views, colour-corrected by the data set's
+/// `colour_gamma` when it has them. Throws evg::InputError for an unknown view
 /// id or a view without plain images, evg::IoError for an unreadable image.
 [[nodiscard]] std::vector<ColourSource> load_colour_sources(const io::Dataset& dataset,
                                                             const ColourSourceSelection& selection,

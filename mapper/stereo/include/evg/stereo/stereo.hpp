@@ -43,7 +43,8 @@ class StereoRanger {
   SectorMaps sectors_;
 };
 
-/// Reads view `view_index`'s textured images (one per rig camera). Throws evg::IoError.
+/// Reads view `view_index`'s textured images (one per rig camera), colour-corrected by the data
+/// set's `colour_gamma` when it has them. Throws evg::IoError.
 [[nodiscard]] std::vector<ImageU8> read_textured_images(const io::Dataset& dataset,
                                                         std::size_t view_index,
                                                         const std::vector<int>& cameras);
