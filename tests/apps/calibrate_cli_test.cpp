@@ -1,6 +1,8 @@
 // evgrid calibrate, and --calibration on the commands that read images, from the outside: a
 // quick data set is self-calibrated, the refined rig travels into the ranges file and the map,
-// and a calibration that does not fit the data set is refused, naming the file.
+// and a calibration that does not fit the data set is refused, naming the file. The colour
+// gammas it fits from the plain images match the simulator's (truth: each camera's gamma over
+// the reference camera's), and the commands that read images use them unless told not to.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -48,6 +50,17 @@ TEST_F(CalibrateCli, RefinesTheRigAndStereoAndMapUseIt) {
   EXPECT_LT(c.rms_per_round_px.back(), 0.6 * c.rms_per_round_px.front());
   const evg::io::Dataset reported = evg::io::read_dataset(dataset());
   EXPECT_NE(c.rig.cameras[1].model.k1, reported.rig.cameras[1].model.k1);
+  // The quick hallway's gammas differ from 1 by up to 0.25 per camera; the fit comes within
+  // 0.01 of their ratio to cam0's.
+  ASSERT_FALSE(c.colour.empty());
+  EXPECT_EQ(c.colour.reference_camera, 0);
+  const evg::io::DatasetTruth truth = evg::io::read_truth(dataset());
+  for (int cam = 1; cam < 3; ++cam)
+    for (int ch = 0; ch < 3; ++ch) {
+      const double expected = truth.cameras[cam].gamma[ch] / truth.cameras[0].gamma[ch];
+      EXPECT_NEAR(c.colour.gamma[cam][ch], expected, 0.01) << "cam" << cam << " channel " << ch;
+      EXPECT_GT(c.colour.samples[cam][ch], 500);
+    }
 
   const std::string map = tmp_->file("map.evg");
   r = evgrid("map " + dataset() + " --calibration " + cal + " --out " + map, *tmp_);
@@ -57,6 +70,22 @@ TEST_F(CalibrateCli, RefinesTheRigAndStereoAndMapUseIt) {
       "stereo " + dataset() + " --views 0 --calibration " + cal + " --out " + tmp_->file("r.evr"),
       *tmp_);
   ASSERT_EQ(r.status, 0) << r.output;
+  // The same view without the colour correction sees other pixels, so ranges other features.
+  r = evgrid("stereo " + dataset() + " --views 0 --calibration " + cal +
+                 " --no-colour-correction --out " + tmp_->file("raw.evr"),
+             *tmp_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream a(tmp_->file("r.evr"), std::ios::binary), b(tmp_->file("raw.evr"), std::ios::binary);
+  const std::string corrected((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string as_is((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_NE(corrected, as_is);
+}
+
+TEST_F(CalibrateCli, NoColourWritesACalibrationWithoutGammas) {
+  const std::string cal = tmp_->file("no-colour.json");
+  const CliRun r = evgrid("calibrate " + dataset() + " --out " + cal + " --no-colour --rounds 1", *tmp_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(evg::io::read_calibration(cal).colour.empty());
 }
 
 TEST_F(CalibrateCli, AMismatchedCalibrationIsRefusedNamingTheFile) {

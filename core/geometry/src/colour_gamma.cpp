@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "evg/core/error.hpp"
 
@@ -35,11 +36,12 @@ void validate_colour_gammas(const std::vector<Vec3>& gammas, const std::string& 
   for (std::size_t cam = 0; cam < gammas.size(); ++cam)
     for (int ch = 0; ch < 3; ++ch) {
       const double g = gammas[cam][ch];
-      if (!(std::isfinite(g) && g >= kMinColourGamma && g <= kMaxColourGamma))
-        throw InputError(file, 0, key + "[" + std::to_string(cam) + "]",
-                         "gamma " + std::to_string(g) + " is not in [" +
-                             std::to_string(kMinColourGamma) + ", " +
-                             std::to_string(kMaxColourGamma) + "]");
+      if (!(std::isfinite(g) && g >= kMinColourGamma && g <= kMaxColourGamma)) {
+        std::ostringstream why;
+        why << "gamma " << g << " (channel " << "RGB"[ch] << ") is not in [" << kMinColourGamma
+            << ", " << kMaxColourGamma << "]";
+        throw InputError(file, 0, key + "[" + std::to_string(cam) + "]", why.str());
+      }
     }
 }
 

@@ -7,7 +7,9 @@
 
 #include "colour_detail.hpp"
 #include "evg/colour/colour.hpp"
+#include "evg/core/colour_gamma.hpp"
 #include "evg/core/error.hpp"
+#include "evg/io/image_io.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/test/temp_dir.hpp"
 
@@ -233,6 +235,39 @@ TEST(ColourSources, UnknownViewIdIsNamed) {
   }
   sel.view_ids = {"v000"};
   EXPECT_THROW((void)load_colour_sources(ds, sel), IoError);  // the image does not exist
+}
+
+// With a calibration's colour gammas on the data set, the plain images come corrected: camera
+// 1's pixels read as the reference camera's would, camera 0's are untouched.
+TEST(ColourSources, PlainImagesAreColourCorrectedByTheDataSetsGammas) {
+  test::TempDir dir;
+  io::Dataset ds;
+  ds.root = dir.path();
+  ds.rig = make_equilateral_rig({});
+  io::ViewRecord v;
+  v.id = "v000";
+  ImageU8 raw(640, 480, 3);
+  for (std::size_t i = 0; i < raw.data.size(); ++i) raw.data[i] = std::uint8_t(i % 251);
+  for (int c = 0; c < 3; ++c) {
+    v.plain.push_back("cam" + std::to_string(c) + ".png");
+    io::write_png(ds.path(v.plain.back()), raw);
+  }
+  ds.views.push_back(v);
+  ColourSourceSelection sel;
+  const auto as_is = load_colour_sources(ds, sel);
+  ds.colour_gamma = {{1, 1, 1}, {0.7, 1.3, 2.0}, {1, 1, 1}};
+  const auto corrected = load_colour_sources(ds, sel);
+  ASSERT_EQ(corrected.size(), 3u);
+  EXPECT_EQ(as_is[1].image.data, raw.data);
+  EXPECT_EQ(corrected[0].image.data, raw.data);
+  ImageU8 expected = raw;
+  correct_colour(expected, ds.colour_gamma[1]);
+  EXPECT_NE(expected.data, raw.data);
+  EXPECT_EQ(corrected[1].image.data, expected.data);
+  // Sample 128 is level 128 in the blue channel (gamma 2): the reference shows
+  // 255 (1 - (1 - 128/255)^(1/2)) = 75.04 there.
+  ASSERT_EQ(raw.data[128], 128);
+  EXPECT_EQ(corrected[1].image.data[128], 75);
 }
 
 }  // namespace
