@@ -127,7 +127,8 @@ void run_learn(const LearnArgs& a) {
                               {"--start", a.start_model},
                               {"--stereo-ranges", a.stereo_ranges}});
   const mapper::LearnOptions options = learn_options(a);
-  const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
+  const io::Dataset ds =
+      read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const std::vector<std::size_t> views =
       a.views.empty() ? mapper::ground_views(ds) : mapper::parse_view_list(ds, a.views);
   const mapper::SensorModel start =

@@ -78,7 +78,8 @@ void run_map(const MapArgs& a) {
                               {"--calibration", a.calibration},
                               {"--model", a.model_path},
                               {"--ranges", a.ranges}});
-  const io::Dataset dataset = read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
+  const io::Dataset dataset =
+      read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const mapper::SensorModel model =
       a.model_path.empty() ? mapper::SensorModel() : mapper::load_sensor_model(a.model_path);
   mapper::MapOptions options;

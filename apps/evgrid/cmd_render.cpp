@@ -39,7 +39,8 @@ io::SparseColours colours_for(const RenderArgs& a, const DenseGrid<float>& grid)
     std::fprintf(stderr, "colours from %s\n", path.c_str());
     return io::read_colours(path);
   }
-  const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
+  const io::Dataset ds =
+      read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   mapper::ColourSourceSelection sel;
   sel.include_overhead = !a.no_overhead;
   if (!a.views.empty())
@@ -90,7 +91,8 @@ void run_render(const RenderArgs& a) {
   if (!a.runthrough_dir.empty()) {
     if (a.dataset_dir.empty())
       throw InputError("", 0, "--runthrough", "needs --dataset for the traverse");
-    const io::Dataset ds = read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
+    const io::Dataset ds =
+        read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
     for (const std::string& name : a.heights)
       runthroughs.push_back(mapper::traverse_standpoints(ds, height_of(name, {}), a.between));
   }

@@ -64,7 +64,8 @@ void write_sector_picture(const mapper::StereoRanger& ranger, const io::Dataset&
 void run_stereo(const StereoArgs& a) {
   refuse_outputs_over_inputs({{"--out", a.out}, {"--sectors", a.sectors_png}},
                              {{"dataset", a.dataset_dir}, {"--calibration", a.calibration}});
-  const io::Dataset dataset = read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
+  const io::Dataset dataset =
+      read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const mapper::StereoParams params = params_from(a);
   const std::vector<std::size_t> views =
       a.views.empty() ? mapper::ground_views(dataset) : mapper::parse_view_list(dataset, a.views);

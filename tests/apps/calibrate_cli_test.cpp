@@ -75,15 +75,18 @@ TEST_F(CalibrateCli, RefinesTheRigAndStereoAndMapUseIt) {
                  " --no-colour-correction --out " + tmp_->file("raw.evr"),
              *tmp_);
   ASSERT_EQ(r.status, 0) << r.output;
-  std::ifstream a(tmp_->file("r.evr"), std::ios::binary), b(tmp_->file("raw.evr"), std::ios::binary);
-  const std::string corrected((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  std::ifstream a(tmp_->file("r.evr"), std::ios::binary),
+      b(tmp_->file("raw.evr"), std::ios::binary);
+  const std::string corrected((std::istreambuf_iterator<char>(a)),
+                              std::istreambuf_iterator<char>());
   const std::string as_is((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
   EXPECT_NE(corrected, as_is);
 }
 
 TEST_F(CalibrateCli, NoColourWritesACalibrationWithoutGammas) {
   const std::string cal = tmp_->file("no-colour.json");
-  const CliRun r = evgrid("calibrate " + dataset() + " --out " + cal + " --no-colour --rounds 1", *tmp_);
+  const CliRun r =
+      evgrid("calibrate " + dataset() + " --out " + cal + " --no-colour --rounds 1", *tmp_);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(evg::io::read_calibration(cal).colour.empty());
 }

@@ -24,11 +24,10 @@ void correct_colour(ImageU8& image, const Vec3& gamma) {
   if (image.channels != 3)
     throw ShapeError("correct_colour: needs 3 channels, got " + std::to_string(image.channels));
   if (gamma == Vec3(1, 1, 1)) return;
-  const std::array<std::array<std::uint8_t, 256>, 3> tables = {
-      gamma_correction_table(gamma[0]), gamma_correction_table(gamma[1]),
-      gamma_correction_table(gamma[2])};
-  for (std::size_t i = 0; i < image.data.size(); ++i)
-    image.data[i] = tables[i % 3][image.data[i]];
+  const std::array<std::array<std::uint8_t, 256>, 3> tables = {gamma_correction_table(gamma[0]),
+                                                               gamma_correction_table(gamma[1]),
+                                                               gamma_correction_table(gamma[2])};
+  for (std::size_t i = 0; i < image.data.size(); ++i) image.data[i] = tables[i % 3][image.data[i]];
 }
 
 void validate_colour_gammas(const std::vector<Vec3>& gammas, const std::string& file,
@@ -38,8 +37,8 @@ void validate_colour_gammas(const std::vector<Vec3>& gammas, const std::string& 
       const double g = gammas[cam][ch];
       if (!(std::isfinite(g) && g >= kMinColourGamma && g <= kMaxColourGamma)) {
         std::ostringstream why;
-        why << "gamma " << g << " (channel " << "RGB"[ch] << ") is not in [" << kMinColourGamma
-            << ", " << kMaxColourGamma << "]";
+        why << "gamma " << g << " (channel "
+            << "RGB"[ch] << ") is not in [" << kMinColourGamma << ", " << kMaxColourGamma << "]";
         throw InputError(file, 0, key + "[" + std::to_string(cam) + "]", why.str());
       }
     }

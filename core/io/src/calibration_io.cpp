@@ -44,13 +44,13 @@ json colour_to_json(const ColourCalibration& c) {
 }
 
 // One triple per rig camera under colour.KEY.
-std::vector<std::vector<double>> triples(const json& colour, const char* key,
-                                         std::size_t cameras, const std::string& file) {
+std::vector<std::vector<double>> triples(const json& colour, const char* key, std::size_t cameras,
+                                         const std::string& file) {
   const json a = get<json>(colour, key, file, "colour");
   const std::string where = std::string("colour.") + key;
   if (!a.is_array() || a.size() != cameras)
-    throw InputError(file, 0, where, "needs one [r, g, b] per rig camera (" +
-                                         std::to_string(cameras) + ")");
+    throw InputError(file, 0, where,
+                     "needs one [r, g, b] per rig camera (" + std::to_string(cameras) + ")");
   std::vector<std::vector<double>> out;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const std::string at = where + "[" + std::to_string(i) + "]";

@@ -22,7 +22,8 @@ double sum_of_squares(const std::vector<ColourPair>& pairs, double gamma) {
 std::vector<double> residuals_grey(const std::vector<ColourPair>& pairs, double gamma) {
   std::vector<double> r;
   r.reserve(pairs.size());
-  for (const ColourPair& p : pairs) r.push_back(255.0 * (p.other - gamma_curve(p.reference, gamma)));
+  for (const ColourPair& p : pairs)
+    r.push_back(255.0 * (p.other - gamma_curve(p.reference, gamma)));
   return r;
 }
 
@@ -95,7 +96,8 @@ io::ColourCalibration fit_colour_gammas(const ColourSamples& samples,
       }
       out.gamma[c][int(ch)] = gamma;
       out.samples[c][ch] = int(pairs.size());
-      out.rms_grey[c][int(ch)] = std::sqrt(sum_of_squares(pairs, gamma) / double(pairs.size())) * 255.0;
+      out.rms_grey[c][int(ch)] =
+          std::sqrt(sum_of_squares(pairs, gamma) / double(pairs.size())) * 255.0;
       if (kept) (*kept)[c][ch] = std::move(pairs);
     }
   }

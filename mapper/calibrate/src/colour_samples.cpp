@@ -120,8 +120,8 @@ ColourFit calibrate_colour(const io::Dataset& dataset, const Rig& rig,
     std::vector<ImageU8> plain(rig.size());
     for (std::size_t c = 0; c < rig.size(); ++c) {
       const CameraModel& m = rig.cameras[c].model;
-      plain[c] = io::read_camera_image(raw.path(v.plain[c]), v.id, rig.cameras[c].name, m.width,
-                                       m.height);
+      plain[c] =
+          io::read_camera_image(raw.path(v.plain[c]), v.id, rig.cameras[c].name, m.width, m.height);
     }
     add_colour_samples(rig, plain, ranges.features, v.T_world_rig, params, samples);
     if (progress) progress("colour samples", k + 1, views.size());

@@ -58,8 +58,7 @@ std::vector<ColourSource> load_colour_sources(const io::Dataset& dataset,
     s.image =
         io::read_camera_image(dataset.path(w.view->plain[w.camera]), w.view->id,
                               dataset.rig.cameras[w.camera].name, s.camera.width, s.camera.height);
-    if (!dataset.colour_gamma.empty())
-      correct_colour(s.image, dataset.colour_gamma.at(w.camera));
+    if (!dataset.colour_gamma.empty()) correct_colour(s.image, dataset.colour_gamma.at(w.camera));
     const std::size_t n = ++done;
     if (!progress) return;
     std::lock_guard<std::mutex> lock(progress_mutex);

@@ -84,8 +84,8 @@ TEST(ColourCalibrationParams, BadValuesAreRefusedNamingTheKey) {
 /// The camera's response applied to a rendered 8-bit image: c' = 1 - (1 - c)^gamma per channel.
 void apply_response(ImageU8& image, const Vec3& gamma) {
   for (std::size_t i = 0; i < image.data.size(); ++i)
-    image.data[i] = std::uint8_t(
-        std::lround(255.0 * gamma_curve(image.data[i] / 255.0, gamma[int(i % 3)])));
+    image.data[i] =
+        std::uint8_t(std::lround(255.0 * gamma_curve(image.data[i] / 255.0, gamma[int(i % 3)])));
 }
 
 TEST(ColourCalibration, RenderedCorridorWithKnownGammasIsRecovered) {

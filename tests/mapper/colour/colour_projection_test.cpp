@@ -9,8 +9,8 @@
 #include "evg/colour/colour.hpp"
 #include "evg/core/colour_gamma.hpp"
 #include "evg/core/error.hpp"
-#include "evg/io/image_io.hpp"
 #include "evg/io/grid_io.hpp"
+#include "evg/io/image_io.hpp"
 #include "evg/test/temp_dir.hpp"
 
 namespace evg::mapper {

@@ -18,10 +18,10 @@ inline constexpr int kCalibrationSchemaVersion = 2;
 /// 1 - (1 - c)^gamma[i][channel] where the reference camera shows c.
 struct ColourCalibration {
   int reference_camera = 0;
-  int views = 0;                              ///< views the samples came from
-  std::vector<Vec3> gamma;                    ///< per rig camera, RGB; the reference's is 1
-  std::vector<std::array<int, 3>> samples;    ///< per camera and channel: samples fitted
-  std::vector<Vec3> rms_grey;                 ///< per camera and channel: fit residual [grey]
+  int views = 0;                            ///< views the samples came from
+  std::vector<Vec3> gamma;                  ///< per rig camera, RGB; the reference's is 1
+  std::vector<std::array<int, 3>> samples;  ///< per camera and channel: samples fitted
+  std::vector<Vec3> rms_grey;               ///< per camera and channel: fit residual [grey]
   [[nodiscard]] bool empty() const { return gamma.empty(); }
 };
 
