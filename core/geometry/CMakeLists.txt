@@ -1,4 +1,5 @@
-# evg::core: geometry types (cameras, rigs, poses, images, grids, match curves). Eigen only.
+# evg::core: geometry types (cameras, rigs, poses, images, grids, match curves, the colour
+# gamma curve). Eigen only.
 evg_module(core
   SOURCES src/camera.cpp src/rig.cpp src/pose.cpp src/grid.cpp src/error.cpp src/match_curve.cpp
           src/colour_gamma.cpp
