@@ -154,6 +154,7 @@ TEST(CalibrationIo, BadColourValuesAreRefusedNamingTheKey) {
   EXPECT_EQ(key_of(replace_number(text, "reference_camera", "3")), "colour.reference_camera");
   EXPECT_EQ(key_of(replace_number(text, "reference_camera", "1")), "colour.gamma[1]");
   EXPECT_EQ(key_of(replace_number(text, "samples", "-4", "\"colour\"")), "colour.samples");
+  EXPECT_EQ(key_of(replace_number(text, "rms_grey", "-0.5", "\"colour\"")), "colour.rms_grey");
   std::string two = text;  // gammas for two cameras of three
   const auto at = two.find(gamma1);
   const auto second = two.find("],", at + 20);

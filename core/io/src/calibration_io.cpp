@@ -80,8 +80,11 @@ ColourCalibration colour_from_json(const json& j, std::size_t cameras, const std
         throw InputError(file, 0, "colour.samples", "needs whole counts >= 0");
     c.samples.push_back({int(s[0]), int(s[1]), int(s[2])});
   }
-  for (const auto& r : triples(j, "rms_grey", cameras, file))
+  for (const auto& r : triples(j, "rms_grey", cameras, file)) {
+    for (double v : r)
+      if (!(v >= 0 && v <= 255)) throw InputError(file, 0, "colour.rms_grey", "needs 0..255");
     c.rms_grey.emplace_back(r[0], r[1], r[2]);
+  }
   return c;
 }
 
