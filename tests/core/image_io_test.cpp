@@ -23,6 +23,20 @@ TEST(ImageIo, PngRoundTripsExactly) {
   EXPECT_EQ(files, 1);
 }
 
+// 16-bit (instance ids, depth in mm): every value, the high byte included, comes back.
+TEST(ImageIo, Png16RoundTripsEveryValueExactly) {
+  test::TempDir tmp;
+  ImageU16 img(256, 4, 1);
+  for (std::size_t i = 0; i < img.data.size(); ++i) img.data[i] = std::uint16_t(i * 257 + i / 256);
+  img.data.back() = 65535;
+  write_png16(tmp.file("a.png"), img);
+  const ImageU16 back = read_image_u16(tmp.file("a.png"));
+  EXPECT_EQ(back.width, 256);
+  EXPECT_EQ(back.height, 4);
+  EXPECT_EQ(back.channels, 1);
+  EXPECT_EQ(back.data, img.data);
+}
+
 TEST(ImageIo, ExrKeepsFloatDepth) {
   test::TempDir tmp;
   ImageF d(8, 4, 1);
