@@ -3,24 +3,33 @@
 // log-odds grid of the data set's shape.
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "calibration_option.hpp"
 #include "command.hpp"
 #include "evg/core/error.hpp"
 #include "evg/evidence/sensor_model.hpp"
+#include "evg/io/atomic_file.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/io/ranges_io.hpp"
 #include "evg/map/map_builder.hpp"
+#include "evg/map/registered_map.hpp"
 #include "evg/stereo/stereo.hpp"
 #include "output_guard.hpp"
+#include "registration_report.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
 namespace {
 
 struct MapArgs {
-  std::string dataset_dir, out, model_path, views, save_model, ranges, calibration;
+  std::string dataset_dir, out, model_path, views, save_model, ranges, calibration, poses_out;
+  bool register_stops = false;
+  std::string residual = "match";
+  float normalise = mapper::RegisterParams{}.normalised_log_odds;
   std::string prior_probe = "off";
   std::string consistency = "on";
   bool no_colour_correction = false;
@@ -72,12 +81,112 @@ mapper::MapStats map_from_ranges(const MapArgs& a, const io::Dataset& dataset,
   return stats;
 }
 
+nlohmann::json pose_entry(const Pose& T) {
+  const Eigen::Quaterniond q(T.linear());
+  const Vec3 t = T.translation();
+  return {{"translation", {t.x(), t.y(), t.z()}},
+          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+void write_poses(const std::string& path, const io::Dataset& dataset,
+                 const std::vector<std::size_t>& views, const mapper::RegisteredMap& m) {
+  nlohmann::json j;
+  j["format"] = "evgrid-registered-poses";
+  j["version"] = 1;
+  j["dataset"] = dataset.name;
+  j["frame"] = "the first stop's reported world frame";
+  j["stops"] = nlohmann::json::array();
+  std::map<int, Pose> correction;
+  for (const mapper::StopRegistration& s : m.stops) {
+    correction[s.stop] = s.correction;
+    j["stops"].push_back({{"stop", s.stop},
+                          {"views", s.view_ids},
+                          {"correction", pose_json(s.correction)},
+                          {"first_guess", pose_json(s.first_guess)},
+                          {"registered", s.registered},
+                          {"converged", s.converged},
+                          {"weak_directions", s.weak},
+                          {"iterations", s.iterations},
+                          {"samples", s.samples},
+                          {"seconds", s.seconds}});
+  }
+  j["views"] = nlohmann::json::array();
+  for (std::size_t v : views) {
+    const io::ViewRecord& view = dataset.views[v];
+    j["views"].push_back(
+        {{"id", view.id},
+         {"stop", view.stop},
+         {"T_world_rig_reported", pose_entry(view.T_world_rig)},
+         {"T_world_rig", pose_entry(correction.at(view.stop) * view.T_world_rig)}});
+  }
+  io::write_atomically(path, [&](const std::string& tmp) {
+    std::ofstream f(tmp);
+    f << j.dump(1) << "\n";
+    if (!f) throw IoError(path, "cannot write");
+  });
+}
+
+void map_registered(const MapArgs& a, const io::Dataset& dataset,
+                    const std::vector<std::size_t>& views, const mapper::SensorModel& model,
+                    const mapper::MapOptions& options) {
+  mapper::RegisterParams params;
+  params.normalised_log_odds = a.normalise;
+  params.residual = parse_residual(a.residual);
+  params.validate("--normalise");
+  std::vector<evg::ViewRanges> ranged;
+  std::vector<int> stop_of_view;
+  const ProgressFn progress = progress_printer();
+  if (!a.ranges.empty()) {
+    std::vector<std::string> ids;
+    for (std::size_t v : views) ids.push_back(dataset.views[v].id);
+    io::RangesFile file = io::read_ranges(a.ranges);
+    ranged = io::take_views(file, ids, a.ranges, "--ranges");
+  } else {
+    const mapper::ViewRanger ranger = mapper::stereo_view_ranger(dataset.rig, {});
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      ranged.push_back(ranger(dataset, views[i]));
+      progress("stereo", i + 1, views.size());
+    }
+  }
+  for (std::size_t v : views) stop_of_view.push_back(dataset.views[v].stop);
+  const mapper::RegisteredMap m = mapper::build_registered_map(
+      dataset.grid, dataset.rig, ranged, stop_of_view, model, options, params, progress);
+  io::write_grid(a.out, m.grid);
+  write_poses(a.poses_out, dataset, views, m);
+  print_summary(m.grid, m.stats);
+  int unconverged = 0, weak = 0;
+  for (const mapper::StopRegistration& s : m.stops) {
+    unconverged += s.registered && !s.converged;
+    weak += !s.weak.empty();
+  }
+  std::printf("registered %zu stops (%d not converged, %d with a weak direction)\n",
+              m.stops.size() - 1, unconverged, weak);
+  std::printf("wrote %s\nwrote %s\n", a.out.c_str(), a.poses_out.c_str());
+}
+
+void run_map_checked(const MapArgs& a);
+
 void run_map(const MapArgs& a) {
-  refuse_outputs_over_inputs({{"--out", a.out}, {"--save-model", a.save_model}},
-                             {{"dataset", a.dataset_dir},
-                              {"--calibration", a.calibration},
-                              {"--model", a.model_path},
-                              {"--ranges", a.ranges}});
+  if (!a.poses_out.empty() && !a.register_stops)
+    throw InputError("", 0, "--poses-out", "needs --register");
+  MapArgs args = a;
+  if (args.register_stops && args.poses_out.empty()) {
+    const std::string::size_type dot = args.out.rfind('.');
+    args.poses_out = (dot == std::string::npos || args.out.find('/', dot) != std::string::npos
+                          ? args.out
+                          : args.out.substr(0, dot)) +
+                     ".poses.json";
+  }
+  run_map_checked(args);
+}
+
+void run_map_checked(const MapArgs& a) {
+  refuse_outputs_over_inputs(
+      {{"--out", a.out}, {"--save-model", a.save_model}, {"--poses-out", a.poses_out}},
+      {{"dataset", a.dataset_dir},
+       {"--calibration", a.calibration},
+       {"--model", a.model_path},
+       {"--ranges", a.ranges}});
   const io::Dataset dataset =
       read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const mapper::SensorModel model =
@@ -92,6 +201,11 @@ void run_map(const MapArgs& a) {
   std::fprintf(stderr, "mapping %zu views of %s into %dx%dx%d cells, Prior Probe %s\n",
                views.size(), a.dataset_dir.c_str(), dataset.grid.dims.x(), dataset.grid.dims.y(),
                dataset.grid.dims.z(), options.prior_probe ? "on" : "off");
+  if (a.register_stops) {
+    map_registered(a, dataset, views, model, options);
+    if (!a.save_model.empty()) mapper::save_sensor_model(a.save_model, model);
+    return;
+  }
   if (!a.ranges.empty()) {
     map_from_ranges(a, dataset, views, model, options);
     if (!a.save_model.empty()) mapper::save_sensor_model(a.save_model, model);
@@ -129,6 +243,14 @@ const RegisterCommand kMap{
                       "map the ranges an `evgrid stereo` run wrote (.evr) instead of running "
                       "stereo; it must hold every view mapped");
        sub.add_option("--save-model", a->save_model, "also write the sensor model used (JSON)");
+       sub.add_flag("--register", a->register_stops,
+                    "register each stop's evidence against the map of the stops before it "
+                    "(for data sets made with --pose-noise; docs/registration.md)");
+       sub.add_option("--poses-out", a->poses_out,
+                      "with --register: the corrected poses (JSON; default: OUT with "
+                      ".poses.json)");
+       add_normalise_option(sub, a->normalise);
+       add_residual_option(sub, a->residual);
        sub.callback([a] { run_map(*a); });
      }}};
 

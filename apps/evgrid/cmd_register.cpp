@@ -21,6 +21,7 @@ namespace {
 struct RegisterArgs {
   std::string partial, working, init, json_out, residual = "match";
   std::size_t samples = mapper::RegisterParams{}.samples;
+  float normalise = mapper::RegisterParams{}.normalised_log_odds;
 };
 
 void print_result(const mapper::RegisterResult& r, double prepare_s, double target_s) {
@@ -45,6 +46,7 @@ void print_result(const mapper::RegisterResult& r, double prepare_s, double targ
 void run_register(const RegisterArgs& a) {
   mapper::RegisterParams params;
   params.samples = a.samples;
+  params.normalised_log_odds = a.normalise;
   params.residual = parse_residual(a.residual);
   params.validate("--samples");
   const Pose init =
@@ -95,6 +97,7 @@ const RegisterCommand kRegister{
        sub.add_option("--json", a->json_out,
                       "write the pose, information, covariance and weak directions here");
        add_residual_option(sub, a->residual);
+       add_normalise_option(sub, a->normalise);
        sub.callback([a] { run_register(*a); });
      }}};
 

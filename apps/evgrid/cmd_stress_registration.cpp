@@ -18,9 +18,11 @@
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/grid_io.hpp"
+#include "evg/io/ranges_io.hpp"
 #include "evg/io/staged_output.hpp"
 #include "evg/map/map_builder.hpp"
 #include "evg/register/register.hpp"
+#include "output_guard.hpp"
 #include "registration_report.hpp"
 #include "terminal.hpp"
 
@@ -36,12 +38,13 @@ constexpr double kRadiusMetres = 5.0;     // cells within this of the rig are ju
 constexpr double kRad = M_PI / 180.0;
 
 struct StressArgs {
-  std::string dataset, calibration, out = "stress-registration", stops, residual = "match";
+  std::string dataset, calibration, ranges, out = "stress-registration", stops, residual = "match";
   bool keep_maps = false;
   int trials = 3;
   std::uint64_t seed = 1;
   bool quick = false;
   std::size_t samples = mapper::RegisterParams{}.samples;
+  float normalise = mapper::RegisterParams{}.normalised_log_odds;
 };
 
 // The sizes of the injected errors: translation [m] and rotation [rad], paired per level.
@@ -116,8 +119,9 @@ struct Trial {
   Family family = Family::kCombined;
   double injected_m = 0, injected_deg = 0, injected_worst_m = 0;
   double translation_error_m = 0, rotation_error_deg = 0, worst_m = 0, seconds = 0;
+  double worst_from_undisplaced_m = 0;  // against the registration started at the truth
   int iterations = 0;
-  bool converged = false, weak = false, success = false;
+  bool converged = false, weak = false, success = false, same_minimum = false;
   std::string weak_names;
 };
 
@@ -128,6 +132,8 @@ struct Stop {
   std::size_t judged_cells = 0, samples = 0;
   double map_seconds = 0, prepare_seconds = 0, pyramid_seconds = 0;
   std::string weak_at_truth;
+  // The registration started at the truth: where the objective's minimum lies (its bias).
+  double undisplaced_worst_m = 0, undisplaced_translation_m = 0, undisplaced_rotation_deg = 0;
 };
 
 std::map<int, std::vector<std::size_t>> views_by_stop(const io::Dataset& d) {
@@ -164,8 +170,8 @@ nlohmann::json summary_json(const std::vector<Trial>& trials, const std::vector<
   nlohmann::json rows = nlohmann::json::array();
   for (Family f : kFamilies)
     for (std::size_t l = 0; l < lv.size(); ++l) {
-      std::vector<double> te, re, we, secs;
-      int n = 0, weak = 0, ok = 0;
+      std::vector<double> te, re, we, wu, secs;
+      int n = 0, weak = 0, ok = 0, same = 0;
       for (const Trial& t : trials) {
         if (t.family != f || t.level != int(l)) continue;
         ++n;
@@ -175,6 +181,8 @@ nlohmann::json summary_json(const std::vector<Trial>& trials, const std::vector<
           continue;
         }
         ok += t.success;
+        same += t.same_minimum;
+        wu.push_back(t.worst_from_undisplaced_m * 1e3);
         te.push_back(t.translation_error_m * 1e3);
         re.push_back(t.rotation_error_deg);
         we.push_back(t.worst_m * 1e3);
@@ -195,6 +203,9 @@ nlohmann::json summary_json(const std::vector<Trial>& trials, const std::vector<
            {"weak", weak},
            {"successes", ok},
            {"success_rate", judged > 0 ? double(ok) / judged : NAN},
+           {"same_minimum", same},
+           {"same_minimum_rate", judged > 0 ? double(same) / judged : NAN},
+           {"worst_from_undisplaced_mm", pct(wu)},
            {"translation_error_mm", pct(te)},
            {"rotation_error_deg", pct(re)},
            {"worst_displacement_mm", pct(we)},
@@ -204,18 +215,21 @@ nlohmann::json summary_json(const std::vector<Trial>& trials, const std::vector<
 }
 
 void print_table(const nlohmann::json& rows) {
-  std::printf("%-32s %6s %6s %6s %5s %8s %10s %10s %10s %8s\n", "family", "t cm", "r deg", "n",
-              "weak", "success", "worst p50", "worst p90", "t err p50", "ms p50");
+  std::printf("%-32s %6s %6s %4s %4s %7s %7s %10s %10s %10s %7s\n", "family", "t cm", "r deg", "n",
+              "weak", "success", "same", "worst p50", "worst p90", "t err p50", "ms p50");
   for (const auto& r : rows) {
-    const double rate = r["success_rate"].is_number() ? r["success_rate"].get<double>() : NAN;
     auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
     std::printf(
-        "%-32s %6.1f %6.1f %6d %5d %7.0f%% %8.2fmm %8.2fmm %8.2fmm %8.1f\n",
+        "%-32s %6.1f %6.1f %4d %4d %6.0f%% %6.0f%% %8.2fmm %8.2fmm %8.2fmm %7.1f\n",
         r["family"].get<std::string>().c_str(), 100 * r["injected_translation_m"].get<double>(),
         r["injected_rotation_deg"].get<double>(), r["trials"].get<int>(), r["weak"].get<int>(),
-        100 * rate, num(r["worst_displacement_mm"]["p50"]), num(r["worst_displacement_mm"]["p90"]),
+        100 * num(r["success_rate"]), 100 * num(r["same_minimum_rate"]),
+        num(r["worst_displacement_mm"]["p50"]), num(r["worst_displacement_mm"]["p90"]),
         num(r["translation_error_mm"]["p50"]), 1e3 * num(r["seconds"]["p50"]));
   }
+  std::printf(
+      "success: worst-case cell displacement within 5 m at most 5 mm against the truth; "
+      "same: within 5 mm of the registration started at the truth\n");
 }
 
 void write_json(const std::string& path, const nlohmann::json& j) {
@@ -252,9 +266,13 @@ void plot(const std::string& json, const std::string& png) {
 }
 
 void run_stress(const StressArgs& a) {
+  refuse_outputs_over_inputs(
+      {{"--out", a.out}},
+      {{"dataset", a.dataset}, {"--calibration", a.calibration}, {"--ranges", a.ranges}});
   if (a.trials < 1) throw InputError("", 0, "--trials", "must be at least 1");
   mapper::RegisterParams params;
   params.samples = a.samples;
+  params.normalised_log_odds = a.normalise;
   params.residual = parse_residual(a.residual);
   params.validate("--samples");
   const io::Dataset dataset = read_dataset_calibrated(a.dataset, a.calibration);
@@ -266,15 +284,23 @@ void run_stress(const StressArgs& a) {
   const std::vector<Level> lv = levels(a.quick);
   const int trials = a.quick ? 1 : a.trials;
 
-  // Each ground view is ranged once.
+  // Each ground view is ranged once (or read from `evgrid stereo`'s file).
   const std::vector<std::size_t> ground = mapper::ground_views(dataset);
   std::map<std::size_t, ViewRanges> ranges;
-  const mapper::ViewRanger ranger = mapper::stereo_view_ranger(dataset.rig, {});
-  const ProgressFn progress = progress_printer();
   auto start = std::chrono::steady_clock::now();
-  for (std::size_t i = 0; i < ground.size(); ++i) {
-    ranges[ground[i]] = ranger(dataset, ground[i]);
-    progress("stereo", i + 1, ground.size());
+  if (!a.ranges.empty()) {
+    std::vector<std::string> ids;
+    for (std::size_t v : ground) ids.push_back(dataset.views[v].id);
+    io::RangesFile file = io::read_ranges(a.ranges);
+    std::vector<ViewRanges> taken = io::take_views(file, ids, a.ranges, "--ranges");
+    for (std::size_t i = 0; i < ground.size(); ++i) ranges[ground[i]] = std::move(taken[i]);
+  } else {
+    const mapper::ViewRanger ranger = mapper::stereo_view_ranger(dataset.rig, {});
+    const ProgressFn progress = progress_printer();
+    for (std::size_t i = 0; i < ground.size(); ++i) {
+      ranges[ground[i]] = ranger(dataset, ground[i]);
+      progress("stereo", i + 1, ground.size());
+    }
   }
   const double stereo_s = seconds_since(start);
 
@@ -326,8 +352,13 @@ void run_stress(const StressArgs& a) {
       std::fprintf(stderr, "stop %d: %zu occupied cells, skipped\n", s, samples.points.size());
       continue;
     }
-    info.weak_at_truth =
-        weak_text(mapper::register_samples(target, samples, Pose::Identity(), params));
+    const mapper::RegisterResult at_truth =
+        mapper::register_samples(target, samples, Pose::Identity(), params);
+    info.weak_at_truth = weak_text(at_truth);
+    info.undisplaced_worst_m =
+        mapper::worst_displacement(at_truth.T_working_partial, Pose::Identity(), judged);
+    info.undisplaced_translation_m = (at_truth.T_working_partial * info.rig - info.rig).norm();
+    info.undisplaced_rotation_deg = rotation_angle(at_truth.T_working_partial.linear()) / kRad;
     for (Family f : kFamilies)
       for (std::size_t l = 0; l < lv.size(); ++l)
         for (int k = 0; k < trials; ++k) {
@@ -352,14 +383,18 @@ void run_stress(const StressArgs& a) {
           t.weak = !r.weak.empty();
           t.weak_names = weak_text(r);
           t.success = t.worst_m <= kSuccessMetres;
+          t.worst_from_undisplaced_m =
+              mapper::worst_displacement(r.T_working_partial, at_truth.T_working_partial, judged);
+          t.same_minimum = t.worst_from_undisplaced_m <= kSuccessMetres;
           all.push_back(t);
         }
     stop_info.push_back(info);
     std::fprintf(stderr,
-                 "stop %d: %zu views, %zu samples, %zu cells within %.0f m; weak at the "
-                 "truth: %s\n",
+                 "stop %d: %zu views, %zu samples, %zu cells within %.0f m; from the truth: "
+                 "worst %.1f mm, rig %.1f mm, %.3f deg, weak %s\n",
                  s, info.views.size(), info.samples, info.judged_cells, kRadiusMetres,
-                 info.weak_at_truth.c_str());
+                 1e3 * info.undisplaced_worst_m, 1e3 * info.undisplaced_translation_m,
+                 info.undisplaced_rotation_deg, info.weak_at_truth.c_str());
   }
 
   nlohmann::json j;
@@ -383,7 +418,10 @@ void run_stress(const StressArgs& a) {
                           {"map_seconds", s.map_seconds},
                           {"prepare_seconds", s.prepare_seconds},
                           {"pyramid_seconds", s.pyramid_seconds},
-                          {"weak_at_truth", s.weak_at_truth}});
+                          {"weak_at_truth", s.weak_at_truth},
+                          {"undisplaced_worst_displacement_m", s.undisplaced_worst_m},
+                          {"undisplaced_translation_error_m", s.undisplaced_translation_m},
+                          {"undisplaced_rotation_error_deg", s.undisplaced_rotation_deg}});
   j["trials"] = nlohmann::json::array();
   for (const Trial& t : all)
     j["trials"].push_back({{"stop", t.stop},
@@ -401,7 +439,9 @@ void run_stress(const StressArgs& a) {
                            {"converged", t.converged},
                            {"weak", t.weak},
                            {"weak_directions", t.weak_names},
-                           {"success", t.success}});
+                           {"success", t.success},
+                           {"worst_from_undisplaced_m", t.worst_from_undisplaced_m},
+                           {"same_minimum", t.same_minimum}});
   const nlohmann::json rows = summary_json(all, lv);
   j["summary"] = rows;
   std::vector<double> secs;
@@ -427,6 +467,9 @@ const RegisterCommand kStress{
        auto a = std::make_shared<StressArgs>();
        sub.add_option("dataset", a->dataset, "data set directory (without pose noise)")->required();
        add_calibration_option(sub, a->calibration);
+       sub.add_option("--ranges", a->ranges,
+                      "ranges file from `evgrid stereo` of this data set (default: range the "
+                      "ground views here)");
        sub.add_option("--out", a->out, "directory for registration.json and registration.png")
            ->default_val(a->out);
        sub.add_option("--trials", a->trials, "trials per stop, error family and size")
@@ -438,6 +481,7 @@ const RegisterCommand kStress{
            ->default_val(a->samples);
        sub.add_flag("--quick", a->quick, "5 error sizes, one trial each");
        add_residual_option(sub, a->residual);
+       add_normalise_option(sub, a->normalise);
        sub.add_flag("--keep-maps", a->keep_maps,
                     "also write each stop's partial and working maps (stopN.evg, "
                     "stopN-others.evg) to --out");

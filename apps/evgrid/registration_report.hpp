@@ -28,6 +28,14 @@ inline void add_residual_option(CLI::App& sub, std::string& residual) {
       ->default_val("match");
 }
 
+/// --normalise: the log-odds each map's median occupied cell is scaled to (0: off).
+inline void add_normalise_option(CLI::App& sub, float& value) {
+  sub.add_option("--normalise", value,
+                 "scale each map's log-odds so the median of its positive cells reads this (0: "
+                 "as they are)")
+      ->default_val(value);
+}
+
 /// "roll" or "x (0.92)": every weak direction, comma-separated; "none" when all are fixed.
 inline std::string weak_text(const mapper::RegisterResult& r) {
   if (r.weak.empty()) return "none";

@@ -50,7 +50,8 @@ void assign(io::PoseNoise& n, const std::string& key, const Amount& a, std::map<
   double* field = nullptr;
   if (key == "jitter") field = a.is_angle ? &n.jitter_rad : &n.jitter_m;
   if (key == "drift") field = a.is_angle ? &n.drift_rad_per_stop : &n.drift_m_per_stop;
-  if (!field) bad_spec(key, spec, "unknown term '" + key + "' (terms: jitter, drift)");
+  if (key == "stop") field = a.is_angle ? &n.stop_rad : &n.stop_m;
+  if (!field) bad_spec(key, spec, "unknown term '" + key + "' (terms: jitter, drift, stop)");
   if (set[field])
     bad_spec(key, spec, std::string("gives the ") + (a.is_angle ? "angle" : "length") + " twice");
   set[field] = true;
@@ -95,6 +96,7 @@ std::string format_pose_noise(const io::PoseNoise& n) {
   };
   term("jitter", n.jitter_m, n.jitter_rad);
   term("drift", n.drift_m_per_stop, n.drift_rad_per_stop);
+  term("stop", n.stop_m, n.stop_rad);
   return s.str();
 }
 
@@ -109,6 +111,8 @@ void validate_pose_noise(const io::PoseNoise& n, const std::string& where) {
   check("jitter_rad", n.jitter_rad, 0.5, "rad");
   check("drift_m_per_stop", n.drift_m_per_stop, 1.0, "m");
   check("drift_rad_per_stop", n.drift_rad_per_stop, 0.5, "rad");
+  check("stop_m", n.stop_m, 1.0, "m");
+  check("stop_rad", n.stop_rad, 0.5, "rad");
 }
 
 std::vector<Pose> reported_poses(const std::vector<PlannedView>& views, const io::PoseNoise& n,
@@ -134,6 +138,15 @@ std::vector<Pose> reported_poses(const std::vector<PlannedView>& views, const io
     Pose T = v.T_world_rig;
     T.linear() = Eigen::AngleAxisd(drift_yaw, Vec3::UnitZ()).toRotationMatrix() * T.linear();
     T.translation() += drift_t;
+    if (n.stop_m > 0 || n.stop_rad > 0) {  // one error per stop, the same for all its views
+      SeededStream stop(derive_seed(seed, {kStreamStopError, std::uint64_t(v.stop)}));
+      Vec3 dt, w;
+      for (int a = 0; a < 3; ++a) dt[a] = n.stop_m * stop.normal();
+      for (int a = 0; a < 3; ++a) w[a] = n.stop_rad * stop.normal();
+      if (w.norm() > 0)
+        T.linear() = Eigen::AngleAxisd(w.norm(), w / w.norm()).toRotationMatrix() * T.linear();
+      T.translation() += dt;
+    }
     SeededStream jitter(derive_seed(seed, {kStreamJitter, i}));
     Vec3 dt, drot;
     for (int a = 0; a < 3; ++a) dt[a] = n.jitter_m * jitter.normal();

@@ -124,6 +124,43 @@ TEST(PoseNoiseModel, DriftIsAPlanarRandomWalkSharedByAStop) {
   EXPECT_NEAR(sample_sigma(step_yaw), 0.1 * kDeg, 0.006 * kDeg);
 }
 
+TEST(PoseNoiseModel, AStopErrorIsSharedByItsViewsAndIndependentBetweenStops) {
+  const int stops = 2000;
+  const auto views = long_traverse(stops, 3);
+  const auto n = parse_pose_noise("stop=2cm,1deg");
+  const auto reported = reported_poses(views, n, 11);
+  // The world-frame error of a view: shift, and the rotation about the rig's own centre.
+  auto error_at = [&](std::size_t i) {
+    const Vec3 dt = reported[i].translation() - views[i].T_world_rig.translation();
+    const Eigen::AngleAxisd aa(reported[i].linear() * views[i].T_world_rig.linear().transpose());
+    return std::make_pair(dt, Vec3(aa.angle() * aa.axis()));
+  };
+  std::vector<double> dt[3], dr[3];
+  for (int s = 0; s < stops; ++s) {
+    const auto a = error_at(3 * s);
+    for (int h = 1; h < 3; ++h) {  // the stop's other headings share its error exactly
+      const auto b = error_at(3 * s + h);
+      EXPECT_LT((a.first - b.first).norm(), 1e-12);
+      EXPECT_LT((a.second - b.second).norm(), 1e-12);
+    }
+    for (int k = 0; k < 3; ++k) {
+      dt[k].push_back(a.first[k]);
+      dr[k].push_back(a.second[k]);
+    }
+  }
+  for (int k = 0; k < 3; ++k) {  // 2000 stops: the sample sigma is within ~3.2% at 2 sigma
+    EXPECT_NEAR(sample_sigma(dt[k]), 0.02, 0.0008) << k;
+    EXPECT_NEAR(sample_sigma(dr[k]), 1.0 * kDeg, 0.04 * kDeg) << k;
+  }
+  // It does not accumulate: neighbouring stops' errors are uncorrelated.
+  double c = 0;
+  for (int s = 1; s < stops; ++s) c += dt[0][std::size_t(s)] * dt[0][std::size_t(s - 1)];
+  EXPECT_LT(std::abs(c / (stops - 1)), 0.1 * 0.02 * 0.02);
+  const auto r = parse_pose_noise(format_pose_noise(n));
+  EXPECT_DOUBLE_EQ(r.stop_m, 0.02);
+  EXPECT_DOUBLE_EQ(r.stop_rad, 1.0 * kDeg);
+}
+
 TEST(PoseNoiseModel, SameSeedSameNoiseOtherSeedOther) {
   const auto views = long_traverse(10, 4);
   const auto n = parse_pose_noise("jitter=0.01m,0.5deg,drift=0.002m,0.1deg");

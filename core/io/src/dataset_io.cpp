@@ -156,6 +156,10 @@ DatasetTruth read_truth(const std::string& dir) {
   t.pose_noise.jitter_rad = get<double>(pn, "jitter_rad", file, "pose_noise");
   t.pose_noise.drift_m_per_stop = get<double>(pn, "drift_m_per_stop", file, "pose_noise");
   t.pose_noise.drift_rad_per_stop = get<double>(pn, "drift_rad_per_stop", file, "pose_noise");
+  // The per-stop term came later: data sets without it had none.
+  if (pn.contains("stop_m")) t.pose_noise.stop_m = get<double>(pn, "stop_m", file, "pose_noise");
+  if (pn.contains("stop_rad"))
+    t.pose_noise.stop_rad = get<double>(pn, "stop_rad", file, "pose_noise");
   t.material_names = get<std::vector<std::string>>(j, "material_names", file, "");
   if (version >= 2) t.instance_names = get<std::vector<std::string>>(j, "instance_names", file, "");
   const json views = get<json>(j, "views", file, "");
@@ -201,7 +205,9 @@ void write_truth(const std::string& dir, const DatasetTruth& t) {
                    {{"jitter_m", t.pose_noise.jitter_m},
                     {"jitter_rad", t.pose_noise.jitter_rad},
                     {"drift_m_per_stop", t.pose_noise.drift_m_per_stop},
-                    {"drift_rad_per_stop", t.pose_noise.drift_rad_per_stop}}},
+                    {"drift_rad_per_stop", t.pose_noise.drift_rad_per_stop},
+                    {"stop_m", t.pose_noise.stop_m},
+                    {"stop_rad", t.pose_noise.stop_rad}}},
                   {"material_names", t.material_names},
                   {"instance_names", t.instance_names},
                   {"views", views},

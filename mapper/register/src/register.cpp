@@ -151,6 +151,8 @@ void RegisterParams::validate(const std::string& where) const {
   if (!(rotation_eps > 0)) bad("rotation_eps", "must be positive");
   if (!(weak_fraction > 0 && weak_fraction < 1)) bad("weak_fraction", "must be in (0, 1)");
   if (!(prior_weight >= 0)) bad("prior_weight", "must not be negative");
+  if (!(normalised_log_odds >= 0 && normalised_log_odds < 50))
+    bad("normalised_log_odds", "must be 0 (off) or in (0, 50) log-odds");
 }
 
 const char* direction_name(int k) {

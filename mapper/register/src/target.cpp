@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "evg/register/register.hpp"
 
@@ -12,12 +13,12 @@ namespace {
 
 constexpr float kUnknown = 0.5f;  // probability outside the grid
 
-DenseGrid<float> probability_level(const DenseGrid<float>& log_odds) {
+DenseGrid<float> probability_level(const DenseGrid<float>& log_odds, float scale) {
   DenseGrid<float> out(log_odds.spec(), kUnknown);
   const std::size_t n = log_odds.size();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i)
-      out[i] = 1.0f / (1.0f + std::exp(-log_odds[i]));
+      out[i] = 1.0f / (1.0f + std::exp(-scale * log_odds[i]));
   });
   return out;
 }
@@ -64,13 +65,27 @@ void blur_axis(DenseGrid<float>& g, int axis) {
 
 }  // namespace
 
+float median_positive_log_odds(const DenseGrid<float>& grid) {
+  std::vector<float> v;
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (grid[i] > 0.0f) v.push_back(grid[i]);
+  if (v.empty()) return 0.0f;
+  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
 RegistrationTarget::RegistrationTarget(const DenseGrid<float>& working,
                                        const RegisterParams& params) {
   params.validate();
   working.spec().validate("working grid");
   spec_ = working.spec();
   interpolation_ = params.interpolation;
-  levels_.push_back(probability_level(working));
+  if (params.normalised_log_odds > 0) {
+    const float median = median_positive_log_odds(working);
+    if (median > 0) log_odds_scale_ = params.normalised_log_odds / median;
+  }
+  levels_.push_back(probability_level(working, float(log_odds_scale_)));
   for (int l = 1; l < params.levels; ++l) {
     DenseGrid<float> next = max_pool(levels_.back());
     if (params.blur_coarse)

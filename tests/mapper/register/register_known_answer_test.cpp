@@ -69,6 +69,45 @@ TEST(RegisterKnownAnswer, RecoversAFiveCentimetreThreeDegreeMoveWithinTwoMillime
   EXPECT_TRUE(r.weak.empty()) << r.weak.front().name;
 }
 
+// A map of many views holds the same surfaces at several times the evidence of one stop's.
+evg::DenseGrid<float> times(const evg::DenseGrid<float>& grid, float k) {
+  evg::DenseGrid<float> out = grid.clone();
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] *= k;
+  return out;
+}
+
+TEST(RegisterKnownAnswer, AWorkingMapOfEightTimesTheEvidenceStillGivesTheMove) {
+  const Pose move = the_move();
+  const Vec3 seen(1.25, 1.25, 0.3);
+  const auto partial = evg::test::evidence_grid(small_spec(), room(), Pose::Identity(), seen, 1.1);
+  const auto working = times(evg::test::evidence_grid(small_spec(), room(), move), 8.0f);
+  const auto cells = evg::mapper::occupied_cells_within(partial, seen, 5.0);
+  RegisterParams normalised;
+  const RegisterResult r =
+      evg::mapper::register_grids(partial, working, Pose::Identity(), normalised);
+  EXPECT_LT(evg::mapper::worst_displacement(r.T_working_partial, move, cells), 0.002);
+  // Without the normalisation the saturated working map pulls the samples off the surfaces.
+  RegisterParams raw;
+  raw.normalised_log_odds = 0;
+  const RegisterResult biased =
+      evg::mapper::register_grids(partial, working, Pose::Identity(), raw);
+  EXPECT_GT(evg::mapper::worst_displacement(biased.T_working_partial, move, cells), 0.004)
+      << "normalised: " << evg::mapper::worst_displacement(r.T_working_partial, move, cells);
+}
+
+TEST(RegisterKnownAnswer, ScalingTheWorkingMapsEvidenceChangesNothing) {
+  const auto partial =
+      evg::test::evidence_grid(small_spec(), room(), Pose::Identity(), {1.25, 1.25, 0.3}, 1.1);
+  const auto working = evg::test::evidence_grid(small_spec(), room(), the_move());
+  const RegisterParams p;
+  const RegisterResult a = evg::mapper::register_grids(partial, working, Pose::Identity(), p);
+  for (float k : {0.5f, 3.0f}) {
+    const RegisterResult b =
+        evg::mapper::register_grids(partial, times(working, k), Pose::Identity(), p);
+    EXPECT_LT((a.T_working_partial.matrix() - b.T_working_partial.matrix()).norm(), 1e-5) << k;
+  }
+}
+
 TEST(RegisterKnownAnswer, TheIdentityStaysPut) {
   const auto grid = evg::test::evidence_grid(small_spec(), room(), Pose::Identity());
   const RegisterResult r =

@@ -31,6 +31,7 @@ enum StreamTag : std::uint64_t {
   kStreamJitter = 3,
   kStreamDrift = 4,
   kStreamSensorNoise = 5,
+  kStreamStopError = 6,
 };
 
 /// splitmix64 generator with uniform and normal draws.

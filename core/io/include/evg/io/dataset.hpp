@@ -58,8 +58,11 @@ struct PoseNoise {
   double jitter_rad = 0.0;          ///< per-view rotation noise, sigma [rad]
   double drift_m_per_stop = 0.0;    ///< random-walk translation step, sigma [m]
   double drift_rad_per_stop = 0.0;  ///< random-walk heading step, sigma [rad]
+  double stop_m = 0.0;              ///< per-stop translation error shared by its views, sigma [m]
+  double stop_rad = 0.0;            ///< per-stop rotation error shared by its views, sigma [rad]
   bool any() const {
-    return jitter_m > 0 || jitter_rad > 0 || drift_m_per_stop > 0 || drift_rad_per_stop > 0;
+    return jitter_m > 0 || jitter_rad > 0 || drift_m_per_stop > 0 || drift_rad_per_stop > 0 ||
+           stop_m > 0 || stop_rad > 0;
   }
 };
 

@@ -46,6 +46,11 @@ struct RegisterParams {
   // The working map's pyramid and the solver.
   int levels = 3;           ///< pyramid levels; level l has cells 2^l times the grid's [1]
   bool blur_coarse = true;  ///< smooth the coarse levels (1-2-1 per axis) after pooling
+  /// Each map's log-odds are scaled so that the median of its positive cells reads this before
+  /// they become probabilities: a map of one stop and a map of fifty hold the same surfaces at
+  /// very different evidence, and unequal amplitudes pull the match residual off the surfaces.
+  /// 0: the log-odds as they are [log-odds]
+  float normalised_log_odds = 2.0f;
   Interpolation interpolation = Interpolation::kCubicBSpline;
   Residual residual = Residual::kMatchPartial;
   int max_iterations = 25;  ///< Levenberg-Marquardt iterations per level [1]
@@ -92,9 +97,9 @@ struct RegisterResult {
   double mean_probability = 0;  ///< mean P_working at the samples' solution positions [1]
 };
 
-/// The working map, prepared once: per level, the occupancy probability 1 / (1 + e^-L) at the
-/// cell centres (max-pooled 2x2x2 per level, optionally smoothed), read by `interpolation`.
-/// Outside the grid: 0.5.
+/// The working map, prepared once: per level, the occupancy probability 1 / (1 + e^-sL) at the
+/// cell centres (s from `normalised_log_odds`; max-pooled 2x2x2 per level, optionally
+/// smoothed), read by `interpolation`. Outside the grid: 0.5.
 class RegistrationTarget {
  public:
   RegistrationTarget() = default;
@@ -103,6 +108,8 @@ class RegistrationTarget {
   RegistrationTarget& operator=(RegistrationTarget&&) noexcept = default;
 
   [[nodiscard]] const GridSpec& spec() const { return spec_; }
+  /// The factor the map's log-odds were scaled by (1 when not normalised or nothing is occupied).
+  [[nodiscard]] double log_odds_scale() const { return log_odds_scale_; }
   [[nodiscard]] int levels() const { return int(levels_.size()); }
   [[nodiscard]] const DenseGrid<float>& level(int l) const { return levels_[std::size_t(l)]; }
   /// Interpolated probability at a working-frame point on level `l`, and its gradient [1/m].
@@ -114,6 +121,7 @@ class RegistrationTarget {
 
   GridSpec spec_;
   Interpolation interpolation_ = Interpolation::kCubicBSpline;
+  double log_odds_scale_ = 1.0;
   std::vector<DenseGrid<float>> levels_;
 };
 
@@ -163,5 +171,9 @@ void check_same_grid(const GridSpec& partial, const GridSpec& working,
 
 /// Names the six pose directions: x, y, z, roll, pitch, yaw.
 [[nodiscard]] const char* direction_name(int k);
+
+/// The median log-odds of the cells with positive log-odds (0 when there are none): a measure
+/// of a map's evidence that scales with it.
+[[nodiscard]] float median_positive_log_odds(const DenseGrid<float>& grid);
 
 }  // namespace evg::mapper
