@@ -5,7 +5,7 @@ add_executable(evgrid
   evgrid/cmd_score.cpp evgrid/cmd_render.cpp evgrid/cmd_learn.cpp evgrid/cmd_export.cpp
   evgrid/cmd_export_training.cpp evgrid/cmd_batch.cpp evgrid/cmd_register.cpp
   evgrid/cmd_stress_registration.cpp evgrid/cmd_generate.cpp evgrid/cmd_view.cpp
-  evgrid/static_server.cpp)
+  evgrid/static_server.cpp evgrid/rubber_sheet_option.cpp)
 target_link_libraries(evgrid PRIVATE evg::warnings evg::core evg::io evg::sim evg::stereo
                       evg::calibrate evg::evidence evg::map evg::colour evg::views evg::export
                       evg::learn evg::register evg::training evg::metrics evg::worldgen evg::batch

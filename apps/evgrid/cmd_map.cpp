@@ -14,6 +14,7 @@
 #include "evg/map/map_builder.hpp"
 #include "evg/stereo/stereo.hpp"
 #include "output_guard.hpp"
+#include "rubber_sheet_option.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
@@ -24,6 +25,7 @@ struct MapArgs {
   std::string prior_probe = "off";
   std::string consistency = "on";
   bool no_colour_correction = false;
+  RubberSheetArgs sheet;
 };
 
 bool on_off(const std::string& value, const std::string& key) {
@@ -73,11 +75,14 @@ mapper::MapStats map_from_ranges(const MapArgs& a, const io::Dataset& dataset,
 }
 
 void run_map(const MapArgs& a) {
-  refuse_outputs_over_inputs({{"--out", a.out}, {"--save-model", a.save_model}},
-                             {{"dataset", a.dataset_dir},
-                              {"--calibration", a.calibration},
-                              {"--model", a.model_path},
-                              {"--ranges", a.ranges}});
+  if (a.sheet.enabled() && !a.ranges.empty())
+    throw InputError("", 0, "--rubber-sheet", "runs stereo, so it cannot go with --ranges");
+  refuse_outputs_over_inputs(
+      {{"--out", a.out}, {"--save-model", a.save_model}, {"--rubber-sheet-out", a.sheet.out}},
+      {{"dataset", a.dataset_dir},
+       {"--calibration", a.calibration},
+       {"--model", a.model_path},
+       {"--ranges", a.ranges}});
   const io::Dataset dataset =
       read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const mapper::SensorModel model =
@@ -99,13 +104,34 @@ void run_map(const MapArgs& a) {
     return;
   }
   mapper::MapStats stats;
+  mapper::StereoParams stereo;
+  a.sheet.adjust(stereo);
+  std::shared_ptr<mapper::RubberSheet> sheet;
+  RubberSheetHistory history;
+  mapper::ViewRanger ranger;
+  if (a.sheet.enabled()) {
+    sheet = std::make_shared<mapper::RubberSheet>(
+        mapper::StereoRanger(dataset.rig, stereo).make_rubber_sheet(a.sheet.sheet_params()));
+    // build_map ranges the views in order, so each sees the field of the views before it.
+    ranger = [inner = mapper::stereo_view_ranger(dataset.rig, stereo, sheet), sheet, &history](
+                 const io::Dataset& d, std::size_t v) {
+      ViewRanges r = inner(d, v);
+      history.record(*sheet, r.view_id);
+      return r;
+    };
+  } else {
+    ranger = mapper::stereo_view_ranger(dataset.rig, stereo);
+  }
   const DenseGrid<float> grid =
-      mapper::build_map(dataset, views, mapper::stereo_view_ranger(dataset.rig, {}), model, options,
-                        progress_printer(), &stats);
+      mapper::build_map(dataset, views, ranger, model, options, progress_printer(), &stats);
   io::write_grid(a.out, grid);
   if (!a.save_model.empty()) mapper::save_sensor_model(a.save_model, model);
+  if (sheet && !a.sheet.out.empty())
+    write_rubber_sheet(a.sheet.out, a.dataset_dir, *sheet, history, dataset.rig);
   print_summary(grid, stats);
+  if (sheet) print_rubber_sheet(*sheet, dataset.rig);
   std::printf("wrote %s\n", a.out.c_str());
+  if (sheet && !a.sheet.out.empty()) std::printf("wrote %s\n", a.sheet.out.c_str());
 }
 
 const RegisterCommand kMap{
@@ -129,6 +155,7 @@ const RegisterCommand kMap{
                       "map the ranges an `evgrid stereo` run wrote (.evr) instead of running "
                       "stereo; it must hold every view mapped");
        sub.add_option("--save-model", a->save_model, "also write the sensor model used (JSON)");
+       add_rubber_sheet_options(sub, a->sheet);
        sub.callback([a] { run_map(*a); });
      }}};
 

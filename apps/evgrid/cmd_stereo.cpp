@@ -1,5 +1,6 @@
 // evgrid stereo: range the chosen views of a data set with the trinocular front end and write
 // features, match curves and best ranges to a ranges file (docs/stereo.md).
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "evg/map/map_builder.hpp"
 #include "evg/stereo/stereo.hpp"
 #include "output_guard.hpp"
+#include "rubber_sheet_option.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
@@ -22,6 +24,7 @@ struct StereoArgs {
   mapper::StereoParams params;
   bool no_fine = false, no_mean = false, square = false, mono = false;
   bool no_colour_correction = false;
+  RubberSheetArgs sheet;
 };
 
 std::vector<int> parse_cameras(const std::string& list) {
@@ -47,6 +50,7 @@ mapper::StereoParams params_from(const StereoArgs& a) {
   if (a.square) p.round_window = false;
   if (a.mono) p.colour = false;
   if (!a.cameras.empty()) p.cameras = parse_cameras(a.cameras);
+  a.sheet.adjust(p);
   p.validate("evgrid stereo");
   return p;
 }
@@ -62,8 +66,9 @@ void write_sector_picture(const mapper::StereoRanger& ranger, const io::Dataset&
 }
 
 void run_stereo(const StereoArgs& a) {
-  refuse_outputs_over_inputs({{"--out", a.out}, {"--sectors", a.sectors_png}},
-                             {{"dataset", a.dataset_dir}, {"--calibration", a.calibration}});
+  refuse_outputs_over_inputs(
+      {{"--out", a.out}, {"--sectors", a.sectors_png}, {"--rubber-sheet-out", a.sheet.out}},
+      {{"dataset", a.dataset_dir}, {"--calibration", a.calibration}});
   const io::Dataset dataset =
       read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const mapper::StereoParams params = params_from(a);
@@ -79,17 +84,34 @@ void run_stereo(const StereoArgs& a) {
   file.rig = dataset.rig;
   const ProgressFn progress = progress_printer();
   std::size_t features = 0, hypotheses = 0;
+  // Views in run order: with the rubber sheet each is ranged with the field of those before
+  // it (the parallelism is inside a view, so nothing waits).
+  std::unique_ptr<mapper::RubberSheet> sheet;
+  if (a.sheet.enabled())
+    sheet = std::make_unique<mapper::RubberSheet>(ranger.make_rubber_sheet(a.sheet.sheet_params()));
+  RubberSheetHistory history;
+  double seconds = 0;
   for (std::size_t n = 0; n < views.size(); ++n) {
-    file.views.push_back(ranger.range_view(dataset, views[n]));
+    const auto start = std::chrono::steady_clock::now();
+    file.views.push_back(sheet ? ranger.range_view(dataset, views[n], *sheet)
+                               : ranger.range_view(dataset, views[n]));
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (sheet) history.record(*sheet, file.views.back().view_id);
     for (const auto& f : file.views.back().features) hypotheses += f.ranges.size();
     features += file.views.back().features.size();
     progress("stereo views", n + 1, views.size());
   }
   io::write_ranges(a.out, file);
+  if (sheet && !a.sheet.out.empty())
+    write_rubber_sheet(a.sheet.out, a.dataset_dir, *sheet, history, dataset.rig);
   std::printf("views %zu, features %zu (%.0f per view), hypotheses per feature %.1f\n",
               views.size(), features, double(features) / views.size(),
               features ? double(hypotheses) / features : 0.0);
+  std::printf("stereo %.2f s (%.3f s per view, images read included), fine radius %d px\n", seconds,
+              seconds / views.size(), params.fine_radius_px);
+  if (sheet) print_rubber_sheet(*sheet, dataset.rig);
   std::printf("wrote %s\n", a.out.c_str());
+  if (sheet && !a.sheet.out.empty()) std::printf("wrote %s\n", a.sheet.out.c_str());
 }
 
 void add_params(CLI::App& sub, StereoArgs& a) {
@@ -106,8 +128,8 @@ void add_params(CLI::App& sub, StereoArgs& a) {
       ->capture_default_str();
   sub.add_option("--window-area", p.window_area_px, "match window area [px]")
       ->capture_default_str();
-  sub.add_option("--fine-radius", p.fine_radius_px, "fine search radius [px]")
-      ->capture_default_str();
+  a.sheet.fine_radius = sub.add_option("--fine-radius", p.fine_radius_px, "fine search radius [px]")
+                            ->capture_default_str();
   sub.add_option("--fine-penalty", p.fine_penalty, "cost per px^2 of fine offset [grey^2]")
       ->capture_default_str();
   sub.add_option("--mean-clip", p.mean_clip, "clip of the mean difference [grey levels]")
@@ -134,6 +156,7 @@ const RegisterCommand kStereo{
        sub.add_option("--sectors", a->sectors_png,
                       "write a PNG of the interest-camera assignment over the first view");
        add_params(sub, *a);
+       add_rubber_sheet_options(sub, a->sheet);
        sub.callback([a] { run_stereo(*a); });
      }}};
 

@@ -187,6 +187,17 @@ ViewRanger stereo_view_ranger(const Rig& rig, const StereoParams& params) {
   return [stereo](const io::Dataset& d, std::size_t v) { return stereo->range_view(d, v); };
 }
 
+ViewRanger stereo_view_ranger(const Rig& rig, const StereoParams& params,
+                              std::shared_ptr<RubberSheet> sheet) {
+  params.validate();
+  auto stereo = std::make_shared<StereoRanger>(rig, params);
+  if (!sheet || sheet->cameras() != stereo->cameras())
+    throw InputError("map options", 0, "rubber_sheet", "no rubber sheet for the used cameras");
+  return [stereo, sheet](const io::Dataset& d, std::size_t v) {
+    return stereo->range_view(d, v, *sheet);
+  };
+}
+
 DenseGrid<float> build_map(const io::Dataset& dataset, const std::vector<std::size_t>& views,
                            const ViewRanger& ranger, const SensorModel& model,
                            const MapOptions& options, const ProgressFn& progress, MapStats* stats) {

@@ -39,6 +39,7 @@ struct Strip {
 struct Scratch {
   std::vector<std::int16_t> patch;
   Strip strip;
+  std::vector<std::vector<std::uint8_t>> choice;  // per track: chosen offset per hypothesis
 };
 
 // One camera's fixed-point image, window spans and per-pixel window stats.
@@ -145,8 +146,10 @@ void cost_strip(const ViewKernel& k, const CostTerms& a, const std::int16_t* pat
 }
 
 // Adds to each hypothesis' cost its best over the fine search, with the offset penalty (the
-// offsets as strip index steps and floats once per strip; the same float arithmetic).
-void add_fine_search(const ViewKernel& k, Strip& strip, std::vector<float>& costs) {
+// offsets as strip index steps and floats once per strip; the same float arithmetic), and
+// notes which offset won (the first of equals).
+void add_fine_search(const ViewKernel& k, Strip& strip, std::vector<float>& costs,
+                     std::vector<std::uint8_t>& choice) {
   constexpr int kMaxOffsets = 256;  // fine_radius_px <= 8: at most 197 offsets
   const int n = int(k.offsets.size());
   std::ptrdiff_t step[kMaxOffsets];
@@ -155,6 +158,7 @@ void add_fine_search(const ViewKernel& k, Strip& strip, std::vector<float>& cost
     step[i] = std::ptrdiff_t(k.offsets[i].y()) * strip.width + k.offsets[i].x();
     off_x[i] = float(k.offsets[i].x()), off_y[i] = float(k.offsets[i].y());
   }
+  choice.assign(costs.size(), 0);
   for (std::size_t h = 0; h < costs.size(); ++h) {
     if (!strip.visible[h]) {
       costs[h] = std::numeric_limits<float>::infinity();
@@ -163,15 +167,56 @@ void add_fine_search(const ViewKernel& k, Strip& strip, std::vector<float>& cost
     const float* c = &strip.at(strip.centre[h].x(), strip.centre[h].y());
     const float fx = strip.frac[h].x(), fy = strip.frac[h].y();
     float best = std::numeric_limits<float>::infinity();
+    int chosen = 0;
     for (int i = 0; i < n; ++i) {
       const float ox = fx + off_x[i], oy = fy + off_y[i];
-      best = std::min(best, c[step[i]] + k.penalty * (ox * ox + oy * oy));
+      const float cost = c[step[i]] + k.penalty * (ox * ox + oy * oy);
+      if (cost < best) best = cost, chosen = i;
     }
     costs[h] += best;
+    choice[h] = std::uint8_t(chosen);
   }
 }
 
-RangedFeature match_one(const ViewKernel& k, const InterestPoint& ip, Scratch& scratch) {
+// The fine search's choice at the best hypothesis, per track, refined to sub-pixel by the
+// parabolas through the plain window costs (no offset penalty) of the chosen pixel's four
+// neighbours: with parallel cameras a track's nominal row can be the same integer for every
+// feature, and integer choices alone would then never see a shift below half a pixel.
+void note_fine_matches(const ViewKernel& k, const InterestPoint& ip, const RangedFeature& f,
+                       const std::vector<Track>& tracks, const Scratch& scratch, const CostTerms& a,
+                       FineMatch* out) {
+  for (std::size_t t = 0; t < tracks.size(); ++t) {
+    FineMatch& m = out[t];
+    if (f.best < 0) continue;
+    const Track& track = tracks[t];
+    m.from_slot = ip.slot, m.to_slot = track.slot;
+    m.from_pixel = Vec2(ip.x, ip.y);
+    m.nominal = track.pixel(f.ranges[f.best]);
+    const Eigen::Vector2i q(round_to_int(m.nominal.x()), round_to_int(m.nominal.y()));
+    const Eigen::Vector2i chosen = q + k.offsets[scratch.choice[t][f.best]];
+    Vec2 sub(0, 0);
+    const SlotData& s = k.slots[track.slot];
+    const int edge = k.setup.window.radius + 1;
+    if (chosen.x() >= edge && chosen.y() >= edge && chosen.x() < s.image.width - edge &&
+        chosen.y() < s.image.height - edge) {
+      float row[3], up, down;
+      window_costs_row(scratch.patch.data(), a, s.image, s.spans, s.stats, chosen.x() - 1,
+                       chosen.y(), 3, row);
+      window_costs_row(scratch.patch.data(), a, s.image, s.spans, s.stats, chosen.x(),
+                       chosen.y() - 1, 1, &up);
+      window_costs_row(scratch.patch.data(), a, s.image, s.spans, s.stats, chosen.x(),
+                       chosen.y() + 1, 1, &down);
+      sub = Vec2(parabola_vertex(row[0], row[1], row[2]), parabola_vertex(up, row[1], down));
+    }
+    m.displacement = chosen.cast<double>() + sub - m.nominal;
+    const Vec2 along(track.v.x() * track.e.z() - track.e.x() * track.v.z(),
+                     track.v.y() * track.e.z() - track.e.y() * track.v.z());
+    m.track_direction = along.norm() > 0 ? Vec2(along.normalized()) : Vec2(1, 0);
+  }
+}
+
+RangedFeature match_one(const ViewKernel& k, const InterestPoint& ip, Scratch& scratch,
+                        FineMatch* fine) {
   const MatchView& view = k.view;
   RangedFeature f;
   f.camera = view.cameras[ip.slot];
@@ -186,21 +231,27 @@ RangedFeature match_one(const ViewKernel& k, const InterestPoint& ip, Scratch& s
   a.energy = own.stats.energy(ip.x, ip.y);
   for (int c = 0; c < 3; ++c) a.mean[c] = own.stats.mean(c, ip.x, ip.y);
   a.channels = own.image.channels, a.clip = k.clip, a.area = k.area, a.samples = k.samples;
-  for (const Track& t : feature_tracks(view, ip.slot, f.direction_world)) {
-    place_strip(k, t, f.ranges, scratch.strip);
-    cost_strip(k, a, scratch.patch.data(), t.slot, scratch.strip);
-    add_fine_search(k, scratch.strip, f.costs);
+  const std::vector<Track> tracks = feature_tracks(view, ip.slot, f.direction_world);
+  scratch.choice.resize(tracks.size());
+  for (std::size_t t = 0; t < tracks.size(); ++t) {
+    place_strip(k, tracks[t], f.ranges, scratch.strip);
+    cost_strip(k, a, scratch.patch.data(), tracks[t].slot, scratch.strip);
+    add_fine_search(k, scratch.strip, f.costs, scratch.choice[t]);
   }
   const auto best = std::min_element(f.costs.begin(), f.costs.end());  // the first minimum
   if (best != f.costs.end() && std::isfinite(*best)) f.best = int(best - f.costs.begin());
+  if (fine) note_fine_matches(k, ip, f, tracks, scratch, a, fine);
   return f;
 }
 
 }  // namespace
 
 std::vector<RangedFeature> match_features(const MatchView& view, const MatchSetup& setup,
-                                          const std::vector<InterestPoint>& points) {
+                                          const std::vector<InterestPoint>& points,
+                                          std::vector<FineMatch>* fine) {
   std::vector<RangedFeature> features(points.size());
+  const std::size_t others = view.images.size() - 1;
+  if (fine) fine->assign(points.size() * others, FineMatch{});
   if (points.empty()) return features;
   const ViewKernel kernel = make_kernel(view, setup);
   // Work camera by camera in 32 x 32 tiles, raster order inside each: neighbouring features
@@ -218,8 +269,11 @@ std::vector<RangedFeature> match_features(const MatchView& view, const MatchSetu
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 16),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       Scratch& s = scratch.local();
-                      for (std::size_t i = range.begin(); i != range.end(); ++i)
-                        features[order[i]] = match_one(kernel, points[order[i]], s);
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        const std::size_t p = order[i];
+                        features[p] = match_one(kernel, points[p], s,
+                                                fine ? fine->data() + p * others : nullptr);
+                      }
                     });
   return features;
 }

@@ -46,23 +46,29 @@ MatchImage::MatchImage(int w, int h, int border_px, int channel_count)
   data.assign(stride() * std::size_t(h + 2 * border_px), 0.0f);
 }
 
-Rectifier::Rectifier(const Rig& rig) : ideal_(rig) {
+Rectifier::Rectifier(const Rig& rig) : raw_(rig), ideal_(rig) {
   maps_.resize(rig.size());
   for (std::size_t i = 0; i < rig.size(); ++i) {
-    const CameraModel& raw = rig.cameras[i].model;
-    raw.validate(rig.cameras[i].name);
-    ideal_.cameras[i].model = raw.undistorted();
-    auto& map = maps_[i];
-    map.resize(std::size_t(raw.width) * raw.height * 2);
-    tbb::parallel_for(0, raw.height, [&](int v) {
-      for (int u = 0; u < raw.width; ++u) {
-        const Vec2 p = raw.raw_pixel_of_ideal(Vec2(u, v));
-        const std::size_t k = 2 * (std::size_t(v) * raw.width + u);
-        map[k] = float(p.x());
-        map[k + 1] = float(p.y());
-      }
-    });
+    rig.cameras[i].model.validate(rig.cameras[i].name);
+    ideal_.cameras[i].model = rig.cameras[i].model.undistorted();
+    maps_[i] = corrected_map(i, {});
   }
+}
+
+std::vector<float> Rectifier::corrected_map(std::size_t cam,
+                                            const std::function<Vec2(const Vec2&)>& shift) const {
+  const CameraModel& raw = raw_.cameras.at(cam).model;
+  std::vector<float> map(std::size_t(raw.width) * raw.height * 2);
+  tbb::parallel_for(0, raw.height, [&](int v) {
+    for (int u = 0; u < raw.width; ++u) {
+      const Vec2 ideal(u, v);
+      const Vec2 p = raw.raw_pixel_of_ideal(shift ? Vec2(ideal + shift(ideal)) : ideal);
+      const std::size_t k = 2 * (std::size_t(v) * raw.width + u);
+      map[k] = float(p.x());
+      map[k + 1] = float(p.y());
+    }
+  });
+  return map;
 }
 
 Vec2 Rectifier::source_pixel(std::size_t cam, int u, int v) const {
@@ -72,10 +78,18 @@ Vec2 Rectifier::source_pixel(std::size_t cam, int u, int v) const {
 }
 
 MatchImage Rectifier::rectify(std::size_t cam, const ImageU8& raw, int border, bool colour) const {
+  return rectify(cam, raw, border, colour, maps_.at(cam));
+}
+
+MatchImage Rectifier::rectify(std::size_t cam, const ImageU8& raw, int border, bool colour,
+                              const std::vector<float>& map) const {
   const CameraModel& model = ideal_.cameras.at(cam).model;
   check_image(raw, model, cam);
+  if (map.size() != std::size_t(model.width) * model.height * 2)
+    throw ShapeError("camera " + std::to_string(cam) + ": remap table of " +
+                     std::to_string(map.size()) + " floats for a " + std::to_string(model.width) +
+                     "x" + std::to_string(model.height) + " image");
   MatchImage out(model.width, model.height, border, colour ? 3 : 1);
-  const auto& map = maps_[cam];
   tbb::parallel_for(0, model.height, [&](int v) {
     for (int u = 0; u < model.width; ++u) {
       const std::size_t k = 2 * (std::size_t(v) * model.width + u);

@@ -41,7 +41,8 @@ void quantise(MatchImage& image) {
 // The view ready to match; the window means only where asked (self-calibration reads them,
 // the fast matcher has its own).
 MatchView prepare_view(const StereoRanger& ranger, const std::vector<ImageU8>& raw,
-                       const Pose& T_world_rig, bool with_means) {
+                       const Pose& T_world_rig, bool with_means,
+                       const RubberSheet* sheet = nullptr) {
   const Rig& ideal = ranger.rectifier().ideal_rig();
   if (raw.size() != ideal.size())
     throw ShapeError("stereo: " + std::to_string(raw.size()) + " images for a rig of " +
@@ -59,8 +60,14 @@ MatchView prepare_view(const StereoRanger& ranger, const std::vector<ImageU8>& r
   // Cameras side by side (each stage is parallel inside too, so three cameras fill two cores).
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t slot) {
     const int cam = view.cameras[slot];
-    view.images[slot] =
-        ranger.rectifier().rectify(cam, raw[cam], setup.border_px(), setup.params.colour);
+    const Rectifier& rect = ranger.rectifier();
+    if (sheet && slot > 0) {  // the reference camera is never corrected
+      const RubberSheetField& field = sheet->fields()[slot];
+      const auto map = rect.corrected_map(cam, [&](const Vec2& p) { return field.at(p); });
+      view.images[slot] = rect.rectify(cam, raw[cam], setup.border_px(), setup.params.colour, map);
+    } else {
+      view.images[slot] = rect.rectify(cam, raw[cam], setup.border_px(), setup.params.colour);
+    }
     quantise(view.images[slot]);
     if (with_means) view.means[slot] = window_means(view.images[slot], setup.window);
   });
@@ -105,6 +112,36 @@ ViewRanges StereoRanger::range_images(const std::vector<ImageU8>& raw, const Pos
   out.view_id = view_id;
   out.features = match(prepare_view(*this, raw, T_world_rig, false));
   return out;
+}
+
+ViewRanges StereoRanger::range_images(const std::vector<ImageU8>& raw, const Pose& T_world_rig,
+                                      const std::string& view_id, RubberSheet& sheet) const {
+  if (sheet.cameras() != cameras())
+    throw ShapeError("stereo: the rubber sheet was made for other cameras");
+  const MatchView view = prepare_view(*this, raw, T_world_rig, false, &sheet);
+  const auto points =
+      pick_interest_points(view.images, sectors_, setup_.params, setup_.window.radius + 1);
+  std::vector<FineMatch> fine;
+  ViewRanges out;
+  out.view_id = view_id;
+  out.features = match_features(view, setup_, points, &fine);
+  // Pixels back into the rig's rectification (scoring and self-calibration read the raw pixel
+  // through the rig), with the field this view was ranged with.
+  for (std::size_t i = 0; i < points.size(); ++i)
+    out.features[i].pixel += sheet.offset(std::size_t(points[i].slot), out.features[i].pixel);
+  sheet.add_view(fine);
+  return out;
+}
+
+ViewRanges StereoRanger::range_view(const io::Dataset& dataset, std::size_t view_index,
+                                    RubberSheet& sheet) const {
+  const auto images = read_textured_images(dataset, view_index, cameras());
+  const io::ViewRecord& v = dataset.views[view_index];
+  return range_images(images, v.T_world_rig, v.id, sheet);
+}
+
+RubberSheet StereoRanger::make_rubber_sheet(const RubberSheetParams& params) const {
+  return RubberSheet(rectifier_.ideal_rig(), cameras(), params);
 }
 
 std::vector<RangedFeature> StereoRanger::match(const MatchView& view) const {

@@ -4,6 +4,7 @@
 // order, so the grid does not depend on thread scheduling.
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "evg/core/rig.hpp"
 #include "evg/evidence/sensor_model.hpp"
 #include "evg/io/dataset.hpp"
+#include "evg/stereo/rubber_sheet.hpp"
 #include "evg/stereo/stereo_params.hpp"
 
 namespace evg::mapper {
@@ -58,6 +60,11 @@ MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const
 /// The stereo front end as a ranger, its remap tables built once for `rig`. Throws
 /// evg::InputError for bad parameters.
 [[nodiscard]] ViewRanger stereo_view_ranger(const Rig& rig, const StereoParams& params);
+/// The same with the rubber sheet: each view is ranged through `sheet`'s field and then teaches
+/// it (views must come in run order, as build_map gives them). `sheet` must have been made for
+/// the cameras `params` uses (StereoRanger::make_rubber_sheet).
+[[nodiscard]] ViewRanger stereo_view_ranger(const Rig& rig, const StereoParams& params,
+                                            std::shared_ptr<RubberSheet> sheet);
 
 /// Ranges (with `ranger`) and maps the given views of a data set into a grid of its shape.
 [[nodiscard]] DenseGrid<float> build_map(const io::Dataset& dataset,

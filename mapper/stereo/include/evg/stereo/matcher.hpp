@@ -67,9 +67,24 @@ struct MatchSetup {
 [[nodiscard]] std::vector<float> range_hypotheses(const MatchView& view, const MatchSetup& setup,
                                                   int slot, const Vec3& dir_world);
 
-/// The match curve of every interest point (TBB over features; deterministic).
+/// What the fine search chose at a feature's best hypothesis in one other camera: the
+/// displacement of the match from where the rectified geometry puts it (the rubber sheet's
+/// evidence, rubber_sheet.hpp).
+struct FineMatch {
+  int from_slot = -1;          ///< the interest camera's slot; -1: no best hypothesis
+  int to_slot = -1;            ///< the other camera's slot
+  Vec2 from_pixel{0, 0};       ///< the feature's pixel in its own rectified image [px]
+  Vec2 nominal{0, 0};          ///< exact track pixel at the best hypothesis [px]
+  Vec2 displacement{0, 0};     ///< chosen pixel minus nominal [px] (sub-pixel: the nominal is)
+  Vec2 track_direction{1, 0};  ///< unit direction the track moves along with range
+};
+
+/// The match curve of every interest point (TBB over features; deterministic). With `fine`,
+/// also the fine search's choice at each feature's best hypothesis: entry i * (slots - 1) + k
+/// for point i's k-th other camera (in slot order).
 [[nodiscard]] std::vector<RangedFeature> match_features(const MatchView& view,
                                                         const MatchSetup& setup,
-                                                        const std::vector<InterestPoint>& points);
+                                                        const std::vector<InterestPoint>& points,
+                                                        std::vector<FineMatch>* fine = nullptr);
 
 }  // namespace evg::mapper

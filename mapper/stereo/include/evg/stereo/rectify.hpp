@@ -2,6 +2,7 @@
 // Undistortion to the ideal perspective camera (CameraModel::undistorted()), through a remap
 // table built once per camera, and the float images the matcher reads.
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "evg/core/image.hpp"
@@ -48,10 +49,19 @@ class Rectifier {
   /// the image size differs from the calibration.
   [[nodiscard]] MatchImage rectify(std::size_t cam, const ImageU8& raw, int border,
                                    bool colour) const;
+  /// The same through another remap table of camera `cam` (corrected_map's layout).
+  [[nodiscard]] MatchImage rectify(std::size_t cam, const ImageU8& raw, int border, bool colour,
+                                   const std::vector<float>& map) const;
+
+  /// Camera `cam`'s remap table with the ideal image moved by a correction field: ideal pixel
+  /// p samples the raw pixel that ideal pixel p + shift(p) samples (the rubber sheet).
+  [[nodiscard]] std::vector<float> corrected_map(
+      std::size_t cam, const std::function<Vec2(const Vec2&)>& shift) const;
   /// Raw -> rectified 8-bit RGB (for pictures and checks).
   [[nodiscard]] ImageU8 rectify_u8(std::size_t cam, const ImageU8& raw) const;
 
  private:
+  Rig raw_;
   Rig ideal_;
   std::vector<std::vector<float>> maps_;  ///< per camera: x, y source pixel per ideal pixel
 };

@@ -12,6 +12,7 @@
 #include "evg/stereo/interest.hpp"
 #include "evg/stereo/matcher.hpp"
 #include "evg/stereo/rectify.hpp"
+#include "evg/stereo/rubber_sheet.hpp"
 #include "evg/stereo/stereo_params.hpp"
 
 namespace evg::mapper {
@@ -27,6 +28,16 @@ class StereoRanger {
   /// Ranges one view given its raw images (one per rig camera, unused ones may be empty).
   [[nodiscard]] ViewRanges range_images(const std::vector<ImageU8>& raw, const Pose& T_world_rig,
                                         const std::string& view_id) const;
+
+  /// With the rubber sheet: rectifies through `sheet`'s current field, ranges, then adds the
+  /// view's fine-search choices to the sheet (views must come in run order). The features'
+  /// pixels are in the rig's own rectification (the correction undone), their rays corrected.
+  [[nodiscard]] ViewRanges range_images(const std::vector<ImageU8>& raw, const Pose& T_world_rig,
+                                        const std::string& view_id, RubberSheet& sheet) const;
+  [[nodiscard]] ViewRanges range_view(const io::Dataset& dataset, std::size_t view_index,
+                                      RubberSheet& sheet) const;
+  /// An empty rubber sheet for this ranger's cameras (the first is the reference).
+  [[nodiscard]] RubberSheet make_rubber_sheet(const RubberSheetParams& params) const;
 
   /// The view ready to match (rectified images and means), for benchmarks and pictures.
   [[nodiscard]] MatchView prepare(const std::vector<ImageU8>& raw, const Pose& T_world_rig) const;
