@@ -60,6 +60,32 @@ void BM_RangeWholeView10kOneThread(benchmark::State& state) {
 }
 BENCHMARK(BM_RangeWholeView10kOneThread)->Unit(benchmark::kMillisecond);
 
+// The rubber sheet's saving: the whole view on one thread with a 1-px fine search, plain and
+// through the field (the corrected remap tables are rebuilt and the field re-solved per view),
+// against the default 2-px search above.
+void BM_RangeWholeView10kFine1OneThread(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  StereoParams p = b.params;
+  p.fine_radius_px = 1;
+  const StereoRanger ranger(b.rig, p);
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(ranger.range_images(b.shot.images, evg::Pose::Identity(), "v"));
+}
+BENCHMARK(BM_RangeWholeView10kFine1OneThread)->Unit(benchmark::kMillisecond);
+
+void BM_RangeWholeView10kFine1RubberSheetOneThread(benchmark::State& state) {
+  const BenchView& b = BenchView::get();
+  StereoParams p = b.params;
+  p.fine_radius_px = 1;
+  const StereoRanger ranger(b.rig, p);
+  RubberSheet sheet = ranger.make_rubber_sheet(RubberSheetParams{});
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(ranger.range_images(b.shot.images, evg::Pose::Identity(), "v", sheet));
+}
+BENCHMARK(BM_RangeWholeView10kFine1RubberSheetOneThread)->Unit(benchmark::kMillisecond);
+
 // Stages, one thread each: rectification with window means, the interest operator, matching.
 void BM_PrepareOneThread(benchmark::State& state) {
   const BenchView& b = BenchView::get();

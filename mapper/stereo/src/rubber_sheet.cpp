@@ -40,6 +40,8 @@ void RubberSheetParams::validate(const std::string& where) const {
   if (!(memory >= 0 && memory <= 1)) bad("memory", "must be in 0..1");
   if (!(smoothness >= 0) || !std::isfinite(smoothness)) bad("smoothness", "must be >= 0");
   if (!(ridge > 0) || !std::isfinite(ridge)) bad("ridge", "must be positive");
+  if (!(depth_mode_weight >= 0) || !std::isfinite(depth_mode_weight))
+    bad("depth_mode_weight", "must be >= 0");
 }
 
 Vec2 RubberSheetField::at(const Vec2& pixel) const {
@@ -72,6 +74,25 @@ RubberSheet::RubberSheet(const Rig& rig, const std::vector<int>& cameras,
     f.offset.assign(std::size_t(f.cells_x) * f.cells_y, Vec2(0, 0));
     f.support.assign(f.offset.size(), 0.0);
     fields_.push_back(f);
+  }
+  // The depth mode: a far point's pixel in camera c moves with the reference ray's inverse
+  // depth along e_xy - p e_z, e = K R^T (C_ref - C_c) the reference centre's homogeneous pixel
+  // (the epipole, scaled by the baseline), the same inverse depth for every camera.
+  const RigCamera& ref = rig.cameras[std::size_t(cameras.front())];
+  for (std::size_t slot = 0; slot < cameras.size(); ++slot) {
+    const RigCamera& rc = rig.cameras[std::size_t(cameras[slot])];
+    const CameraModel& m = rc.model;
+    Mat3 K;
+    K << m.fx, 0, m.cx, 0, m.fy, m.cy, 0, 0, 1;
+    const Vec3 e = K * rc.T_rig_camera.linear().transpose() *
+                   (ref.T_rig_camera.translation() - rc.T_rig_camera.translation());
+    std::vector<Vec2> mode;
+    for (int cy = 0; cy < params.cells_y; ++cy)
+      for (int cx = 0; cx < params.cells_x; ++cx) {
+        const Vec2 p = fields_[slot].cell_centre(cx, cy);
+        mode.push_back(Vec2(e.x() - p.x() * e.z(), e.y() - p.y() * e.z()));
+      }
+    depth_mode_.push_back(mode);
   }
   const std::size_t n = std::size_t(unknown(cameras.size(), 0, 0));
   normal_.assign(n * n, 0.0);
@@ -149,6 +170,20 @@ void RubberSheet::solve() {
         if (x + 1 < cx) smooth(slot, y * cx + x, y * cx + x + 1);
         if (y + 1 < cy) smooth(slot, y * cx + x, (y + 1) * cx + x);
       }
+  // The depth mode of each cell, over all cameras' unknowns of that cell, held at zero.
+  for (int c = 0; c < cx * cy; ++c) {
+    double norm2 = 0;
+    for (std::size_t slot = 1; slot < fields_.size(); ++slot)
+      norm2 += depth_mode_[slot][std::size_t(c)].squaredNorm();
+    if (!(norm2 > 0)) continue;
+    for (std::size_t si = 1; si < fields_.size(); ++si)
+      for (std::size_t sj = 1; sj < fields_.size(); ++sj)
+        for (int ki = 0; ki < 2; ++ki)
+          for (int kj = 0; kj < 2; ++kj)
+            A(unknown(si, c, ki), unknown(sj, c, kj)) +=
+                params_.depth_mode_weight * depth_mode_[si][std::size_t(c)][ki] *
+                depth_mode_[sj][std::size_t(c)][kj] / norm2;
+  }
   const Eigen::VectorXd x = A.ldlt().solve(b);
   for (std::size_t slot = 1; slot < fields_.size(); ++slot)
     for (int c = 0; c < cx * cy; ++c)

@@ -16,8 +16,11 @@ struct RubberSheetParams {
   double memory = 0.5;      ///< weight the earlier views' evidence keeps per view (1: the plain
                             ///< mean over the run; below 1 the field follows a drifting mount)
   double smoothness = 2.0;  ///< weight of each pair of neighbouring cells' difference [samples]
-  double ridge = 1e-3;      ///< pull of every cell towards zero [samples]; pins what the data
-                        ///< cannot see (empty regions far from any sample, the range-scale mode)
+  double ridge = 1e-3;      ///< pull of every cell towards zero [samples]; pins regions far
+                            ///< from any sample
+  double depth_mode_weight = 1e4;  ///< holds each cell's depth mode at zero [samples]: moving
+                                   ///< every camera along its epipolar line from the reference
+                                   ///< (an inverse-depth offset) fits any displacements
 
   /// Throws evg::InputError naming the bad key.
   void validate(const std::string& where = "rubber sheet") const;
@@ -48,7 +51,10 @@ struct RubberSheetField {
 /// current field F, so each sample adds n . (F_j(p_j) - F_i(p_i)) back. Every view's samples
 /// enter normal equations (the earlier views' weighted by `memory`), with smoothness between
 /// neighbouring cells and a small ridge, solved for all cells at once: cells with few samples
-/// take their neighbours' values, cells far from any the ridge's zero.
+/// take their neighbours' values, cells far from any the ridge's zero. One motion per cell is
+/// invisible to stereo: every camera moved along its epipolar line from the reference in
+/// proportion to its epipole (what an error in inverse depth does), which keeps all three
+/// cameras consistent; it is held at zero, so the field never trades ranges for consistency.
 class RubberSheet {
  public:
   /// `cameras`: rig indices of the used cameras (at least two; the first is the reference).
@@ -75,7 +81,8 @@ class RubberSheet {
   std::vector<int> cameras_;
   RubberSheetParams params_;
   std::vector<RubberSheetField> fields_;
-  std::vector<double> normal_;  // normal matrix, unknowns x unknowns, row-major
+  std::vector<std::vector<Vec2>> depth_mode_;  // per slot, per cell: the mode's direction
+  std::vector<double> normal_;                 // normal matrix, unknowns x unknowns, row-major
   std::vector<double> rhs_;
   int views_ = 0;
   long last_samples_ = 0;
