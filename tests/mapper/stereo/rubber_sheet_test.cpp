@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "evg/core/error.hpp"
 #include "evg/stereo/stereo.hpp"
@@ -21,31 +22,40 @@ Rig test_rig() {
   return make_equilateral_rig(p);
 }
 
+// Each camera's true error at a pixel [px].
+using ErrorField = std::function<Vec2(int slot, const Vec2& pixel)>;
+
+ErrorField uniform(const std::vector<Vec2>& error) {
+  return [error](int slot, const Vec2&) { return error[std::size_t(slot)]; };
+}
+
 // A sample of camera `to`'s field as the matcher would report it, with every camera's true
 // error E and the field F the view was corrected with: d = (E_to - F_to) - (E_from - F_from).
 FineMatch sample(const RubberSheet& sheet, int from, int to, const Vec2& from_px, const Vec2& to_px,
-                 const Vec2& direction, const std::vector<Vec2>& error) {
+                 const Vec2& direction, const ErrorField& error) {
   FineMatch m;
   m.from_slot = from, m.to_slot = to;
   m.from_pixel = from_px, m.nominal = to_px;
   m.track_direction = direction.normalized();
-  m.displacement =
-      (error[to] - sheet.offset(to, to_px)) - (error[from] - sheet.offset(from, from_px));
+  m.displacement = (error(to, to_px) - sheet.offset(std::size_t(to), to_px)) -
+                   (error(from, from_px) - sheet.offset(std::size_t(from), from_px));
   return m;
 }
 
 // One view's samples on a regular spread of pixels: from 0 into 1 and 2, 1 into 2, 2 into 1,
-// with the track directions of an equilateral head (0-1 horizontal, the others at 60 degrees).
-std::vector<FineMatch> exact_view(const RubberSheet& sheet, const std::vector<Vec2>& error) {
+// with the track directions of the test rig (cam0 lower left, cam1 lower right, cam2 top: 0-1
+// horizontal, the others at 60 degrees), each match `disparity` px along its track.
+std::vector<FineMatch> exact_view(const RubberSheet& sheet, const ErrorField& error,
+                                  double disparity = 0) {
   const Vec2 d01(1, 0), d02(0.5, -0.866), d12(-0.5, -0.866);
   std::vector<FineMatch> out;
-  for (int y = 5; y < 240; y += 10)
-    for (int x = 5; x < 320; x += 10) {
-      const Vec2 p(x, y), q(319 - x, 239 - y);
-      out.push_back(sample(sheet, 0, 1, p, q, d01, error));
-      out.push_back(sample(sheet, 0, 2, p, q, d02, error));
-      out.push_back(sample(sheet, 1, 2, q, p, d12, error));
-      out.push_back(sample(sheet, 2, 1, p, q, d12, error));
+  for (int y = 25; y < 220; y += 10)
+    for (int x = 25; x < 300; x += 10) {
+      const Vec2 p(x, y);
+      out.push_back(sample(sheet, 0, 1, p, p - disparity * d01, d01, error));
+      out.push_back(sample(sheet, 0, 2, p, p - disparity * d02, d02, error));
+      out.push_back(sample(sheet, 1, 2, p, p - disparity * d12, d12, error));
+      out.push_back(sample(sheet, 2, 1, p, p + disparity * d12, d12, error));
     }
   return out;
 }
@@ -56,10 +66,10 @@ TEST(RubberSheet, ExactDisplacementsGiveTheShiftAcrossTheBaseline) {
   RubberSheet sheet(test_rig(), {0, 1, 2}, RubberSheetParams{});
   // Camera 1 is off by 0.8 px across the 0-1 baseline: the gauge (reference fixed, the
   // range-scale mode at its smallest) leaves exactly that, and camera 2 at zero.
-  const std::vector<Vec2> error = {Vec2(0, 0), Vec2(0, 0.8), Vec2(0, 0)};
+  const auto error = uniform({Vec2(0, 0), Vec2(0, 0.8), Vec2(0, 0)});
   sheet.add_view(exact_view(sheet, error));
   EXPECT_EQ(sheet.views(), 1);
-  EXPECT_EQ(sheet.last_samples(), 4 * 32 * 24);
+  EXPECT_EQ(sheet.last_samples(), 4 * 28 * 20);
   for (const auto& p : {Vec2(10, 10), Vec2(160, 120), Vec2(300, 230)}) {
     EXPECT_NEAR(sheet.offset(1, p).x(), 0.0, 0.01);
     EXPECT_NEAR(sheet.offset(1, p).y(), 0.8, 0.01);
@@ -72,14 +82,38 @@ TEST(RubberSheet, FollowsAChangeWithItsMemory) {
   RubberSheetParams params;
   params.memory = 0.5;
   RubberSheet sheet(test_rig(), {0, 1, 2}, params);
-  const std::vector<Vec2> before = {Vec2(0, 0), Vec2(0, 0.8), Vec2(0, 0)};
-  const std::vector<Vec2> after = {Vec2(0, 0), Vec2(0, -0.4), Vec2(0, 0)};
+  const auto before = uniform({Vec2(0, 0), Vec2(0, 0.8), Vec2(0, 0)});
+  const auto after = uniform({Vec2(0, 0), Vec2(0, -0.4), Vec2(0, 0)});
   for (int v = 0; v < 3; ++v) sheet.add_view(exact_view(sheet, before));
   // Displacements are measured against the field in use, so each view adds it back.
   EXPECT_NEAR(sheet.offset(1, Vec2(160, 120)).y(), 0.8, 0.01);
   for (int v = 0; v < 8; ++v) sheet.add_view(exact_view(sheet, after));
   // Weight 0.5^8 of the old evidence is left: within 0.01 px of the new shift.
   EXPECT_NEAR(sheet.offset(1, Vec2(160, 120)).y(), -0.4, 0.01);
+}
+
+// The per-cell depth mode of the test rig: camera 1 along (-1, 0), camera 2 along
+// (-0.5, 0.866) (their epipoles from camera 0, equal baselines), together.
+double depth_mode_component(const RubberSheet& sheet, std::size_t cell) {
+  const Vec2 m1(-1, 0), m2(-0.5, 0.866);
+  return (m1.dot(sheet.fields()[1].offset[cell]) + m2.dot(sheet.fields()[2].offset[cell])) /
+         std::sqrt(2.0);
+}
+
+TEST(RubberSheet, HoldsTheDepthModeAtZero) {
+  // Cameras 1 and 2 moved along their epipolar lines from camera 0 by an amount that varies
+  // across the image (an inverse-depth error that grows to the right): all three cameras stay
+  // consistent at each pixel, but matches 30 px along their tracks see the growth, which a
+  // field free in that mode follows. The sheet must carry none of it.
+  const ErrorField depth_error = [](int slot, const Vec2& p) {
+    const double s = p.x() < 160 ? 0.0 : 0.02 * (p.x() - 160.0);
+    return slot == 1 ? Vec2(-s, 0) : slot == 2 ? Vec2(-0.5 * s, 0.866 * s) : Vec2(0, 0);
+  };
+  RubberSheet sheet(test_rig(), {0, 1, 2}, RubberSheetParams{});
+  for (int v = 0; v < 4; ++v) sheet.add_view(exact_view(sheet, depth_error, 30.0));
+  // (Without the hold, depth_mode_weight = 0, the largest cell's component is 0.024 px.)
+  for (std::size_t c = 0; c < sheet.fields()[1].offset.size(); ++c)
+    EXPECT_LT(std::abs(depth_mode_component(sheet, c)), 0.002) << "cell " << c;
 }
 
 TEST(RubberSheet, FieldIsBilinearBetweenCellCentresAndConstantBeyond) {
