@@ -113,4 +113,27 @@ SyntheticShot render_synthetic(const SyntheticScene& scene, const Rig& rig, cons
   return shot;
 }
 
+double synthetic_correct_fraction(const ViewRanges& ranges, const Rig& rig,
+                                  const SyntheticShot& shot, const Pose& T_world_rig,
+                                  double tol_px) {
+  int correct = 0, total = 0;
+  for (const RangedFeature& f : ranges.features) {
+    const RigCamera& cam = rig.cameras.at(std::size_t(f.camera));
+    double baseline = 0;
+    for (const RigCamera& other : rig.cameras)
+      baseline = std::max(
+          baseline, (other.T_rig_camera.translation() - cam.T_rig_camera.translation()).norm());
+    const int u = int(std::lround(f.pixel.x())), v = int(std::lround(f.pixel.y()));
+    if (u < 0 || v < 0 || u >= cam.model.width || v >= cam.model.height) continue;
+    const double z_true = shot.depth.at(std::size_t(f.camera)).at(u, v);
+    if (!(z_true > 0)) continue;
+    const Vec3 axis = T_world_rig.linear() * cam.T_rig_camera.linear().col(2);
+    const double z = f.best_range() * f.direction_world.dot(axis);
+    ++total;
+    correct +=
+        f.best >= 0 && std::abs(z - z_true) <= tol_px * z_true * z_true / (cam.model.fx * baseline);
+  }
+  return total ? double(correct) / total : 0.0;
+}
+
 }  // namespace evg::mapper

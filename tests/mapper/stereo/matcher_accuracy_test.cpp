@@ -18,24 +18,9 @@ Rig test_rig() {
   return make_equilateral_rig(p);
 }
 
-// Fraction of features whose best z-depth is within one pixel of disparity of the truth.
 double correct_fraction(const ViewRanges& ranges, const Rig& rig, const SyntheticShot& shot,
                         double tol_px = 1.0) {
-  int correct = 0, total = 0;
-  for (const RangedFeature& f : ranges.features) {
-    const RigCamera& cam = rig.cameras[f.camera];
-    double baseline = 0;
-    for (const RigCamera& other : rig.cameras)
-      baseline = std::max(
-          baseline, (other.T_rig_camera.translation() - cam.T_rig_camera.translation()).norm());
-    const Vec3 d_camera = cam.T_rig_camera.linear().transpose() * f.direction_world;
-    const double z = f.best_range() * d_camera.z();
-    const double z_true = shot.depth[f.camera].at(int(f.pixel.x()), int(f.pixel.y()));
-    ++total;
-    correct +=
-        f.best >= 0 && std::abs(z - z_true) <= tol_px * z_true * z_true / (cam.model.fx * baseline);
-  }
-  return total ? double(correct) / total : 0.0;
+  return synthetic_correct_fraction(ranges, rig, shot, Pose::Identity(), tol_px);
 }
 
 StereoParams quick_params() {

@@ -158,28 +158,6 @@ Pose view_pose(int k) {
   return T;
 }
 
-// Fraction of features whose z-depth is within one pixel of disparity of the truth.
-double correct_fraction(const ViewRanges& ranges, const Rig& rig, const SyntheticShot& shot,
-                        const Pose& T_world_rig) {
-  int correct = 0, total = 0;
-  for (const RangedFeature& f : ranges.features) {
-    const RigCamera& cam = rig.cameras[f.camera];
-    double baseline = 0;
-    for (const RigCamera& other : rig.cameras)
-      baseline = std::max(
-          baseline, (other.T_rig_camera.translation() - cam.T_rig_camera.translation()).norm());
-    const int u = int(std::lround(f.pixel.x())), v = int(std::lround(f.pixel.y()));
-    if (u < 0 || v < 0 || u >= cam.model.width || v >= cam.model.height) continue;
-    const double z_true = shot.depth[f.camera].at(u, v);
-    if (!(z_true > 0)) continue;
-    const Vec3 axis = T_world_rig.linear() * cam.T_rig_camera.linear().col(2);
-    const double z = f.best_range() * f.direction_world.dot(axis);
-    ++total;
-    correct += f.best >= 0 && std::abs(z - z_true) <= z_true * z_true / (cam.model.fx * baseline);
-  }
-  return total ? double(correct) / total : 0.0;
-}
-
 struct RenderedRun {
   std::vector<Pose> poses;
   std::vector<SyntheticShot> shots;
@@ -218,8 +196,8 @@ TEST(RubberSheet, RecoversAShiftTheCalibrationLeftOutAndRepairsTheRanges) {
     const ViewRanges r = ranger.range_images(run.shots[k].images, run.poses[k], "v", sheet);
     if (k + judged < n) continue;
     const ViewRanges plain = ranger.range_images(run.shots[k].images, run.poses[k], "v");
-    with_sheet += correct_fraction(r, rig, run.shots[k], run.poses[k]) / double(judged);
-    without += correct_fraction(plain, rig, run.shots[k], run.poses[k]) / double(judged);
+    with_sheet += synthetic_correct_fraction(r, rig, run.shots[k], run.poses[k]) / double(judged);
+    without += synthetic_correct_fraction(plain, rig, run.shots[k], run.poses[k]) / double(judged);
   }
   // The field: camera 1 shifted down by the shift wherever features support it, camera 2 not.
   int supported = 0;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "evg/core/image.hpp"
+#include "evg/core/match_curve.hpp"
 #include "evg/core/rig.hpp"
 
 namespace evg::mapper {
@@ -43,5 +44,14 @@ struct SyntheticShot {
 [[nodiscard]] SyntheticShot render_synthetic(
     const SyntheticScene& scene, const Rig& rig, const Pose& T_world_rig,
     const std::vector<SyntheticCameraEffects>& effects = {});
+
+/// Fraction of `ranges`' features whose best z-depth lies within `tol_px` pixels of disparity
+/// of the shot's truth at the feature's pixel (dz = z^2 / (fx b), b the interest camera's
+/// longest baseline), the shot taken at `T_world_rig`; features whose pixel saw nothing are
+/// left out, features without a best range count as wrong.
+[[nodiscard]] double synthetic_correct_fraction(const ViewRanges& ranges, const Rig& rig,
+                                                const SyntheticShot& shot,
+                                                const Pose& T_world_rig = Pose::Identity(),
+                                                double tol_px = 1.0);
 
 }  // namespace evg::mapper
