@@ -20,6 +20,7 @@
 #include "evg/stereo/stereo.hpp"
 #include "output_guard.hpp"
 #include "registration_report.hpp"
+#include "rubber_sheet_option.hpp"
 #include "terminal.hpp"
 
 namespace evg::app {
@@ -33,6 +34,7 @@ struct MapArgs {
   std::string prior_probe = "off";
   std::string consistency = "on";
   bool no_colour_correction = false;
+  RubberSheetArgs sheet;
 };
 
 bool on_off(const std::string& value, const std::string& key) {
@@ -167,6 +169,10 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
 void run_map_checked(const MapArgs& a);
 
 void run_map(const MapArgs& a) {
+  if (a.sheet.enabled() && !a.ranges.empty())
+    throw InputError("", 0, "--rubber-sheet", "runs stereo, so it cannot go with --ranges");
+  if (a.sheet.enabled() && a.register_stops)
+    throw InputError("", 0, "--rubber-sheet", "does not go with --register yet");
   if (!a.poses_out.empty() && !a.register_stops)
     throw InputError("", 0, "--poses-out", "needs --register");
   MapArgs args = a;
@@ -181,8 +187,10 @@ void run_map(const MapArgs& a) {
 }
 
 void run_map_checked(const MapArgs& a) {
-  refuse_outputs_over_inputs(
-      {{"--out", a.out}, {"--save-model", a.save_model}, {"--poses-out", a.poses_out}},
+  refuse_outputs_over_inputs({{"--out", a.out},
+                              {"--save-model", a.save_model},
+                              {"--poses-out", a.poses_out},
+                              {"--rubber-sheet-out", a.sheet.out}},
       {{"dataset", a.dataset_dir},
        {"--calibration", a.calibration},
        {"--model", a.model_path},
@@ -213,13 +221,34 @@ void run_map_checked(const MapArgs& a) {
     return;
   }
   mapper::MapStats stats;
+  mapper::StereoParams stereo;
+  a.sheet.adjust(stereo);
+  std::shared_ptr<mapper::RubberSheet> sheet;
+  RubberSheetHistory history;
+  mapper::ViewRanger ranger;
+  if (a.sheet.enabled()) {
+    sheet = std::make_shared<mapper::RubberSheet>(
+        mapper::StereoRanger(dataset.rig, stereo).make_rubber_sheet(a.sheet.sheet_params()));
+    // build_map ranges the views in order, so each sees the field of the views before it.
+    ranger = [inner = mapper::stereo_view_ranger(dataset.rig, stereo, sheet), sheet, &history](
+                 const io::Dataset& d, std::size_t v) {
+      ViewRanges r = inner(d, v);
+      history.record(*sheet, r.view_id);
+      return r;
+    };
+  } else {
+    ranger = mapper::stereo_view_ranger(dataset.rig, stereo);
+  }
   const DenseGrid<float> grid =
-      mapper::build_map(dataset, views, mapper::stereo_view_ranger(dataset.rig, {}), model, options,
-                        progress_printer(), &stats);
+      mapper::build_map(dataset, views, ranger, model, options, progress_printer(), &stats);
   io::write_grid(a.out, grid);
   if (!a.save_model.empty()) mapper::save_sensor_model(a.save_model, model);
+  if (sheet && !a.sheet.out.empty())
+    write_rubber_sheet(a.sheet.out, a.dataset_dir, *sheet, history, dataset.rig);
   print_summary(grid, stats);
+  if (sheet) print_rubber_sheet(*sheet, dataset.rig);
   std::printf("wrote %s\n", a.out.c_str());
+  if (sheet && !a.sheet.out.empty()) std::printf("wrote %s\n", a.sheet.out.c_str());
 }
 
 const RegisterCommand kMap{
@@ -251,6 +280,7 @@ const RegisterCommand kMap{
                       ".poses.json)");
        add_normalise_option(sub, a->normalise);
        add_residual_option(sub, a->residual);
+       add_rubber_sheet_options(sub, a->sheet);
        sub.callback([a] { run_map(*a); });
      }}};
 
