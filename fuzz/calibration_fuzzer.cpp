@@ -1,5 +1,5 @@
-// The calibration reader (evg::io::read_calibration, the output of `evgrid calibrate`) on
-// arbitrary bytes.
+// The calibration reader (evg::io::read_calibration_from, which read_calibration calls: the
+// output of `evgrid calibrate`) on arbitrary bytes in memory.
 #include <cstddef>
 #include <cstdint>
 
@@ -7,8 +7,7 @@
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const evg::fuzz::InputFile file("calibration.json");
-  file.write(data, size);
-  evg::fuzz::read_or_refuse([&] { return evg::io::read_calibration(file.path()); });
+  auto in = evg::fuzz::as_stream(data, size);
+  evg::fuzz::read_or_refuse([&] { return evg::io::read_calibration_from(in, "calibration.json"); });
   return 0;
 }

@@ -1,4 +1,5 @@
-// The data-set reader (evg::io::read_dataset: DIR/dataset.json) on arbitrary bytes.
+// The data-set reader (evg::io::read_dataset_from, which read_dataset calls on
+// DIR/dataset.json) on arbitrary bytes in memory.
 #include <cstddef>
 #include <cstdint>
 
@@ -6,8 +7,7 @@
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const evg::fuzz::InputFile file("dataset.json");
-  file.write(data, size);
-  evg::fuzz::read_or_refuse([&] { return evg::io::read_dataset(file.dir()); });
+  auto in = evg::fuzz::as_stream(data, size);
+  evg::fuzz::read_or_refuse([&] { return evg::io::read_dataset_from(in, "fuzz"); });
   return 0;
 }

@@ -1,29 +1,33 @@
 #pragma once
-// The readers take paths, so each fuzz input is written to one file in a folder of this
-// process's own (removed at exit), and the reader is pointed at it.
+// The fuzz targets drive the readers' stream entry points (`read_*_from`, `load_*_from`) on
+// the input's bytes in memory: the parsing code the path readers run once they have opened
+// the file, with no file written or opened per input (docs/reliability.md, "Fuzzing").
 #include <cstddef>
 #include <cstdint>
+#include <sstream>
 #include <string>
 
 #include "evg/core/error.hpp"
 
 namespace evg::fuzz {
 
-class InputFile {
- public:
-  /// `name` inside a fresh, otherwise empty folder under the system's temporary directory.
-  explicit InputFile(const std::string& name);
-  ~InputFile();
-  InputFile(const InputFile&) = delete;
-  InputFile& operator=(const InputFile&) = delete;
+/// The input as a seekable binary stream (one copy of at most -max_len bytes).
+[[nodiscard]] inline std::istringstream as_stream(const std::uint8_t* data, std::size_t size) {
+  return std::istringstream(std::string(reinterpret_cast<const char*>(data), size),
+                            std::ios::in | std::ios::binary);
+}
 
-  /// Replaces the file's contents with the fuzz input.
-  void write(const std::uint8_t* data, std::size_t size) const;
+/// A fresh, empty folder under the system's temporary directory (removed at exit): where the
+/// scene target places its scene, so that every file a fuzzed scene names is missing.
+class EmptyFolder {
+ public:
+  EmptyFolder();
+  ~EmptyFolder();
+  EmptyFolder(const EmptyFolder&) = delete;
+  EmptyFolder& operator=(const EmptyFolder&) = delete;
   [[nodiscard]] const std::string& path() const { return path_; }
-  [[nodiscard]] const std::string& dir() const { return dir_; }
 
  private:
-  std::string dir_;
   std::string path_;
 };
 

@@ -1,5 +1,6 @@
 // The grid readers (evg::io: .evg header, float and uint8 cells, and the .evc colour
-// companion) on arbitrary bytes; the magic decides which of them get past the header.
+// companion; the `_from` entry points the path readers call) on arbitrary bytes in memory;
+// the magic decides which of them get past the header.
 #include <cstddef>
 #include <cstdint>
 
@@ -7,12 +8,24 @@
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const evg::fuzz::InputFile file("fuzz.evg");
-  file.write(data, size);
-  const std::string& path = file.path();
-  evg::fuzz::read_or_refuse([&] { return evg::io::read_grid_info(path); });
-  evg::fuzz::read_or_refuse([&] { return evg::io::read_grid_f32(path); });
-  evg::fuzz::read_or_refuse([&] { return evg::io::read_grid_u8(path); });
-  evg::fuzz::read_or_refuse([&] { return evg::io::read_colours(path); });
+  using evg::fuzz::as_stream;
+  using evg::fuzz::read_or_refuse;
+  const std::string name = "fuzz.evg";
+  read_or_refuse([&] {
+    auto in = as_stream(data, size);
+    return evg::io::read_grid_info_from(in, name);
+  });
+  read_or_refuse([&] {
+    auto in = as_stream(data, size);
+    return evg::io::read_grid_f32_from(in, name);
+  });
+  read_or_refuse([&] {
+    auto in = as_stream(data, size);
+    return evg::io::read_grid_u8_from(in, name);
+  });
+  read_or_refuse([&] {
+    auto in = as_stream(data, size);
+    return evg::io::read_colours_from(in, name);
+  });
   return 0;
 }

@@ -1,5 +1,5 @@
-// The learned-model reader (evg::mapper::load_sensor_model: `map --model`, `learn`'s output)
-// on arbitrary bytes.
+// The learned-model reader (evg::mapper::load_sensor_model_from, which load_sensor_model
+// calls: `map --model`, `learn`'s output) on arbitrary bytes in memory.
 #include <cstddef>
 #include <cstdint>
 
@@ -7,8 +7,7 @@
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const evg::fuzz::InputFile file("model.json");
-  file.write(data, size);
-  evg::fuzz::read_or_refuse([&] { return evg::mapper::load_sensor_model(file.path()); });
+  auto in = evg::fuzz::as_stream(data, size);
+  evg::fuzz::read_or_refuse([&] { return evg::mapper::load_sensor_model_from(in, "model.json"); });
   return 0;
 }

@@ -1,4 +1,5 @@
-// The ranges reader (evg::io::read_ranges, the output of `evgrid stereo`) on arbitrary bytes.
+// The ranges reader (evg::io::read_ranges_from, which read_ranges calls: the output of
+// `evgrid stereo`) on arbitrary bytes in memory.
 #include <cstddef>
 #include <cstdint>
 
@@ -6,8 +7,7 @@
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const evg::fuzz::InputFile file("fuzz.ranges");
-  file.write(data, size);
-  evg::fuzz::read_or_refuse([&] { return evg::io::read_ranges(file.path()); });
+  auto in = evg::fuzz::as_stream(data, size);
+  evg::fuzz::read_or_refuse([&] { return evg::io::read_ranges_from(in, "fuzz.evr"); });
   return 0;
 }

@@ -163,9 +163,7 @@ std::vector<Pose> parse_overhead(const YAML::Node& node, const SceneFile& file) 
   return poses;
 }
 
-YAML::Node read_yaml(const std::string& path) {
-  std::ifstream in(path);
-  if (!std::filesystem::is_regular_file(path) || !in) throw IoError(path, "cannot open scene file");
+YAML::Node read_yaml(std::istream& in, const std::string& path) {
   try {
     return YAML::Load(in);
   } catch (const YAML::ParserException& e) {
@@ -182,9 +180,9 @@ void section(const MapReader& top, const std::string& key, T& out, F&& parse) {
   r.finish();
 }
 
-Scene parse_scene(const std::string& path) {
+Scene parse_scene(std::istream& in, const std::string& path) {
   const SceneFile file{path, std::filesystem::path(path).parent_path().string()};
-  const YAML::Node root = read_yaml(path);
+  const YAML::Node root = read_yaml(in, path);
   const MapReader top(root, "", file);
   Scene scene;
   scene.path = path;
@@ -218,8 +216,14 @@ Scene parse_scene(const std::string& path) {
 }  // namespace
 
 Scene load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!std::filesystem::is_regular_file(path) || !in) throw IoError(path, "cannot open scene file");
+  return load_scene_from(in, path);
+}
+
+Scene load_scene_from(std::istream& in, const std::string& path) {
   try {
-    return parse_scene(path);
+    return parse_scene(in, path);
   } catch (const YAML::Exception& e) {  // anything the typed reads did not anticipate
     throw InputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", e.msg);
   }

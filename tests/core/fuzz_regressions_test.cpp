@@ -8,6 +8,7 @@
 #include <sys/resource.h>
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "evg/io/calibration_io.hpp"
@@ -42,6 +43,16 @@ void each_found_input(const std::string& target, Check check) {
   EXPECT_LT(peak_rss_mib() - before, 256) << "a reader allocated what the header claimed";
 }
 
+/// `read_from` (a reader's stream entry point, the one the fuzzers drive) on the file's bytes
+/// in memory: refused too, naming the name it is given.
+template <class ReadFrom>
+void expect_refused_from_memory(const std::string& file, ReadFrom read_from) {
+  expect_refused_naming_it(file, [&](const std::string& name) {
+    std::istringstream in(test::read_file(file), std::ios::in | std::ios::binary);
+    return read_from(in, name);
+  });
+}
+
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
@@ -50,21 +61,27 @@ TEST(FuzzRegressions, GridAndColourFilesAreRefusedWithoutAllocatingTheirClaim) {
   each_found_input("grid", [](const std::string& file) {
     if (ends_with(file, ".evc")) {
       expect_refused_naming_it(file, read_colours);
+      expect_refused_from_memory(file, read_colours_from);
     } else {
       expect_refused_naming_it(file, read_grid_f32);
       expect_refused_naming_it(file, read_grid_u8);
+      expect_refused_from_memory(file, read_grid_f32_from);
+      expect_refused_from_memory(file, read_grid_u8_from);
     }
   });
 }
 
 TEST(FuzzRegressions, RangesFilesAreRefusedWithoutAllocatingTheirClaim) {
-  each_found_input("ranges",
-                   [](const std::string& file) { expect_refused_naming_it(file, read_ranges); });
+  each_found_input("ranges", [](const std::string& file) {
+    expect_refused_naming_it(file, read_ranges);
+    expect_refused_from_memory(file, read_ranges_from);
+  });
 }
 
 TEST(FuzzRegressions, CalibrationFilesAreRefusedNamingThem) {
   each_found_input("calibration", [](const std::string& file) {
     expect_refused_naming_it(file, read_calibration);
+    expect_refused_from_memory(file, read_calibration_from);
   });
 }
 
@@ -75,6 +92,9 @@ TEST(FuzzRegressions, DataSetFilesAreRefusedNamingThem) {
     std::filesystem::copy_file(file, dir.file("dataset.json"));
     expect_refused_naming_it(dir.file("dataset.json"),
                              [&](const std::string&) { return read_dataset(dir.path()); });
+    std::istringstream in(test::read_file(file), std::ios::in | std::ios::binary);
+    expect_refused_naming_it(dir.file("dataset.json"),
+                             [&](const std::string&) { return read_dataset_from(in, dir.path()); });
   });
 }
 

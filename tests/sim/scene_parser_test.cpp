@@ -3,7 +3,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
 #include "evg/sim/scene.hpp"
 #include "evg/sim/scene_solids.hpp"
@@ -160,6 +162,33 @@ TEST(SceneParser, TexturesResolveAgainstTheSceneDirectory) {
   EXPECT_EQ(s.world.textures[0].width, 4);
   EXPECT_EQ(s.world.materials[0].pattern, Pattern::kImage);
   EXPECT_EQ(s.world.materials[0].texture, 0);
+}
+
+TEST(SceneParser, AStreamParsesAsTheFileAndResolvesFilesAgainstTheGivenPath) {
+  // load_scene_from is what load_scene calls and what the scene fuzzer drives.
+  test::TempDir dir;
+  const Scene from_file = load_scene(write(dir.file("s.scene"), kSolids));
+  std::istringstream text(kSolids);
+  const Scene from_stream = load_scene_from(text, "memory/s.scene");
+  EXPECT_EQ(from_stream.path, "memory/s.scene");
+  ASSERT_EQ(from_stream.world.meshes.size(), from_file.world.meshes.size());
+  for (std::size_t i = 0; i < from_file.world.meshes.size(); ++i) {
+    EXPECT_EQ(from_stream.world.meshes[i].name, from_file.world.meshes[i].name);
+    EXPECT_EQ(from_stream.world.meshes[i].vertices, from_file.world.meshes[i].vertices);
+  }
+  std::filesystem::create_directories(dir.file("sub/tex"));
+  io::write_png(dir.file("sub/tex/t.png"), ImageU8(4, 2, 3, 128));
+  const std::string poster = "materials: [{name: poster, texture: tex/t.png}]\nobjects: []\n";
+  std::istringstream in_sub(poster);
+  EXPECT_EQ(load_scene_from(in_sub, dir.file("sub/t.scene")).world.textures.size(), 1u);
+  std::istringstream elsewhere(poster);
+  try {
+    (void)load_scene_from(elsewhere, dir.file("t.scene"));
+    ADD_FAILURE() << "a texture beside no scene was found";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir.file("t.scene"));
+    EXPECT_NE(std::string(e.what()).find("file not found"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SceneParser, TheExampleInTheDocsLoads) {

@@ -16,10 +16,8 @@ namespace {
 
 constexpr const char* kFormat = "evgrid-calibration";
 
-json parse_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path, "cannot open calibration file");
-  check_json_file_size(path);
+json parse_stream(std::istream& in, const std::string& path) {
+  check_json_size(path, remaining_bytes(in, path));
   try {
     return json::parse(in);
   } catch (const json::exception& e) {  // parse_error; out_of_range for 1e999
@@ -116,7 +114,13 @@ void write_calibration(const std::string& path, const CalibrationFile& c) {
 }
 
 CalibrationFile read_calibration(const std::string& path) {
-  const json j = parse_file(path);
+  std::ifstream in(path);
+  if (!in) throw IoError(path, "cannot open calibration file");
+  return read_calibration_from(in, path);
+}
+
+CalibrationFile read_calibration_from(std::istream& in, const std::string& path) {
+  const json j = parse_stream(in, path);
   if (!j.is_object()) throw InputError(path, 0, "", "must be a JSON object");
   if (get<std::string>(j, "format", path, "") != kFormat)
     throw InputError(path, 0, "format", std::string("is not '") + kFormat + "'");

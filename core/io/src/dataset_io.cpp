@@ -16,15 +16,19 @@ const char* to_string(ViewKind k) { return k == ViewKind::kGround ? "ground" : "
 
 namespace {
 
-json load_json(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw IoError(file, "cannot open (is this a data set directory?)");
-  check_json_file_size(file);
+json parse_json(std::istream& in, const std::string& file) {
+  check_json_size(file, remaining_bytes(in, file));
   try {
     return json::parse(in);
   } catch (const json::exception& e) {  // parse_error; out_of_range for 1e999
     throw IoError(file, std::string("not valid JSON: ") + e.what());
   }
+}
+
+json load_json(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw IoError(file, "cannot open (is this a data set directory?)");
+  return parse_json(in, file);
 }
 
 void save_json(const std::string& file, const json& j) {
@@ -62,8 +66,7 @@ void check_per_camera(const std::vector<std::string>& v, std::size_t n, const st
 }
 
 /// The data set's JSON read field by field; each check names the key it refuses.
-Dataset read_dataset_json(const std::string& dir, const std::string& file) {
-  const json j = load_json(file);
+Dataset read_dataset_json(const json& j, const std::string& dir, const std::string& file) {
   const int version = check_schema(j, file, "evgrid-dataset");
   Dataset d;
   d.schema_version = version;
@@ -104,8 +107,16 @@ Dataset read_dataset_json(const std::string& dir, const std::string& file) {
 
 Dataset read_dataset(const std::string& dir) {
   const std::string file = dir + "/dataset.json";
+  std::ifstream in(file);
+  if (!in) throw IoError(file, "cannot open (is this a data set directory?)");
+  return read_dataset_from(in, dir);
+}
+
+Dataset read_dataset_from(std::istream& dataset_json, const std::string& dir) {
+  const std::string file = dir + "/dataset.json";
+  const json j = parse_json(dataset_json, file);
   try {
-    return read_dataset_json(dir, file);
+    return read_dataset_json(j, dir, file);
   } catch (const json::exception& e) {  // a value of the wrong type where no check named it
     throw InputError(file, 0, "", std::string("malformed: ") + e.what());
   }

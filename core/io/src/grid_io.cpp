@@ -54,7 +54,7 @@ GridSpec spec_of(const Header& h, const std::string& path) {
   return s;
 }
 
-Header read_header(std::ifstream& in, const std::string& path, const char* magic) {
+Header read_header(std::istream& in, const std::string& path, const char* magic) {
   if (!in) throw IoError(path, "cannot open for reading");
   Header h{};
   if (!in.read(reinterpret_cast<char*>(&h), sizeof h))
@@ -69,10 +69,10 @@ Header read_header(std::ifstream& in, const std::string& path, const char* magic
 
 /// The header's payload against the bytes the file holds and this machine's memory, before
 /// anything of that size is allocated (an 80-byte file claiming 2^31 cells is refused at once).
-void check_payload_size(const std::string& path, std::uint64_t count, std::uint64_t bytes_each,
-                        std::uint64_t expected_total) {
-  const std::uint64_t file_bytes = file_size_of(path);
-  const std::uint64_t after_header = file_bytes < sizeof(Header) ? 0 : file_bytes - sizeof(Header);
+/// `in` stands just after the header.
+void check_payload_size(std::istream& in, const std::string& path, std::uint64_t count,
+                        std::uint64_t bytes_each, std::uint64_t expected_total) {
+  const std::uint64_t after_header = remaining_bytes(in, path);
   check_count_fits_file(path, "cells", count, bytes_each, after_header);
   if (after_header > expected_total)
     throw IoError(path, std::to_string(after_header - expected_total) +
@@ -102,7 +102,7 @@ void check_finite(const std::string& path, const DenseGrid<float>& g) {
 template <class T>
 void check_finite(const std::string&, const DenseGrid<T>&) {}
 
-void read_payload(std::ifstream& in, const std::string& path, void* dst, std::size_t bytes) {
+void read_payload(std::istream& in, const std::string& path, void* dst, std::size_t bytes) {
   if (!in.read(static_cast<char*>(dst), std::streamsize(bytes)))
     throw IoError(path, "truncated: payload shorter than the header says");
   if (in.peek() != std::char_traits<char>::eof())
@@ -121,15 +121,14 @@ void write_dense(const std::string& path, const DenseGrid<T>& g, GridDType dtype
 }
 
 template <class T>
-DenseGrid<T> read_dense(const std::string& path, GridDType want) {
-  std::ifstream in(path, std::ios::binary);
+DenseGrid<T> read_dense(std::istream& in, const std::string& path, GridDType want) {
   const Header h = read_header(in, path, kGridMagic);
   if (h.dtype != std::uint32_t(want))
     throw IoError(path, "cell type " + std::to_string(h.dtype) + " where " +
                             std::to_string(std::uint32_t(want)) + " was expected");
   const GridSpec s = spec_of(h, path);
   if (h.count != s.cell_count()) throw IoError(path, "cell count does not match the dimensions");
-  check_payload_size(path, h.count, sizeof(T), h.count * sizeof(T));
+  check_payload_size(in, path, h.count, sizeof(T), h.count * sizeof(T));
   DenseGrid<T> g(s);
   read_payload(in, path, g.data(), g.size() * sizeof(T));
   check_finite(path, g);
@@ -147,6 +146,10 @@ void write_grid(const std::string& path, const DenseGrid<std::uint8_t>& g) {
 
 GridFileInfo read_grid_info(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
+  return read_grid_info_from(in, path);
+}
+
+GridFileInfo read_grid_info_from(std::istream& in, const std::string& path) {
   const Header h = read_header(in, path, kGridMagic);
   GridFileInfo info;
   info.spec = spec_of(h, path);
@@ -158,10 +161,18 @@ GridFileInfo read_grid_info(const std::string& path) {
 }
 
 DenseGrid<float> read_grid_f32(const std::string& path) {
-  return read_dense<float>(path, GridDType::kFloat32);
+  std::ifstream in(path, std::ios::binary);
+  return read_grid_f32_from(in, path);
 }
 DenseGrid<std::uint8_t> read_grid_u8(const std::string& path) {
-  return read_dense<std::uint8_t>(path, GridDType::kUInt8);
+  std::ifstream in(path, std::ios::binary);
+  return read_grid_u8_from(in, path);
+}
+DenseGrid<float> read_grid_f32_from(std::istream& in, const std::string& name) {
+  return read_dense<float>(in, name, GridDType::kFloat32);
+}
+DenseGrid<std::uint8_t> read_grid_u8_from(std::istream& in, const std::string& name) {
+  return read_dense<std::uint8_t>(in, name, GridDType::kUInt8);
 }
 
 std::string colour_companion_path(const std::string& grid_path) {
@@ -191,13 +202,17 @@ void write_colours(const std::string& path, const SparseColours& c) {
 
 SparseColours read_colours(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
+  return read_colours_from(in, path);
+}
+
+SparseColours read_colours_from(std::istream& in, const std::string& path) {
   const Header h = read_header(in, path, kColourMagic);
   SparseColours c;
   c.spec = spec_of(h, path);
   if (h.dtype != 1 && h.dtype != 2) throw IoError(path, "unknown colour kind");
   if (h.count > c.spec.cell_count()) throw IoError(path, "more colours than cells");
   const std::uint64_t each = h.dtype == 2 ? 11 : 7;  // index, rgb[, variance]
-  check_payload_size(path, h.count, each, h.count * each);
+  check_payload_size(in, path, h.count, each, h.count * each);
   c.cells.resize(h.count);
   c.rgb.resize(h.count);
   if (!in.read(reinterpret_cast<char*>(c.cells.data()), std::streamsize(h.count * 4)) ||

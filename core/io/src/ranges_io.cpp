@@ -57,7 +57,7 @@ class Writer {
 /// against them (each item's smallest encoding) before anything of that size is allocated.
 class Reader {
  public:
-  Reader(std::ifstream& in, std::string path, std::uint64_t remaining)
+  Reader(std::istream& in, std::string path, std::uint64_t remaining)
       : in_(in), path_(std::move(path)), remaining_(remaining) {}
   template <class T>
   T get() {
@@ -86,7 +86,7 @@ class Reader {
   const std::string& path() const { return path_; }
 
  private:
-  std::ifstream& in_;
+  std::istream& in_;
   std::string path_;
   std::uint64_t remaining_;
 };
@@ -171,10 +171,13 @@ void write_ranges(const std::string& path, const RangesFile& file) {
 }
 
 RangesFile read_ranges(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path, "cannot open ranges file");
-  const std::uint64_t size = std::uint64_t(in.tellg());
-  in.seekg(0);
+  return read_ranges_from(in, path);
+}
+
+RangesFile read_ranges_from(std::istream& in, const std::string& path) {
+  const std::uint64_t size = remaining_bytes(in, path);
   char magic[8];
   if (!in.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0)
     throw IoError(path, "not an evgrid ranges file (bad magic)");

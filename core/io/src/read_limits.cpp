@@ -35,6 +35,17 @@ std::uint64_t file_size_of(const std::string& path) {
   return size;
 }
 
+std::uint64_t remaining_bytes(std::istream& in, const std::string& name) {
+  const std::istream::pos_type here = in.tellg();
+  if (here != std::istream::pos_type(-1)) {
+    in.seekg(0, std::ios::end);
+    const std::istream::pos_type end = in.tellg();
+    in.seekg(here);
+    if (in && end != std::istream::pos_type(-1) && end >= here) return std::uint64_t(end - here);
+  }
+  throw IoError(name, "cannot read: not a file whose size can be known");
+}
+
 void check_fits_in_memory(const std::string& path, const std::string& what, std::uint64_t bytes,
                           std::uint64_t limit) {
   if (limit == 0 || bytes <= limit) return;
@@ -43,10 +54,11 @@ void check_fits_in_memory(const std::string& path, const std::string& what, std:
                        describe_bytes(limit) + " this machine has; refused before allocating");
 }
 
-void check_json_file_size(const std::string& path) {
-  const std::uint64_t size = file_size_of(path);
-  if (size > kMaxJsonFileBytes)
-    throw IoError(path, "is " + std::to_string(size) + " bytes, over the " +
+void check_json_file_size(const std::string& path) { check_json_size(path, file_size_of(path)); }
+
+void check_json_size(const std::string& name, std::uint64_t bytes) {
+  if (bytes > kMaxJsonFileBytes)
+    throw IoError(name, "is " + std::to_string(bytes) + " bytes, over the " +
                             std::to_string(kMaxJsonFileBytes) +
                             " (256 MiB) a JSON file of evgrid may hold");
 }

@@ -146,7 +146,11 @@ void save_sensor_model(const std::string& path, const SensorModel& model) {
 SensorModel load_sensor_model(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path, "cannot open sensor model");
-  io::check_json_file_size(path);
+  return load_sensor_model_from(in, path);
+}
+
+SensorModel load_sensor_model_from(std::istream& in, const std::string& path) {
+  io::check_json_size(path, io::remaining_bytes(in, path));
   std::stringstream buffer;
   buffer << in.rdbuf();
   return sensor_model_from_json(buffer.str(), path);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "evg/core/error.hpp"
 #include "evg/evidence/sensor_model.hpp"
@@ -25,6 +26,27 @@ TEST(SensorModelJson, EveryParameterRoundTripsThroughAFile) {
   const SensorModel back = load_sensor_model(tmp.file("m.json"));
   for (const auto& p : sensor_parameters()) EXPECT_DOUBLE_EQ(back.*p.member, m.*p.member) << p.name;
   EXPECT_EQ(back.histogram_bins, 23);
+}
+
+TEST(SensorModelJson, AStreamReadsAsTheFileAndErrorsNameTheGivenName) {
+  // load_sensor_model_from is what load_sensor_model calls and what the model fuzzer drives.
+  test::TempDir tmp;
+  SensorModel m;
+  m.histogram_bins = 17;
+  m.max_range_m = 8.5;
+  save_sensor_model(tmp.file("m.json"), m);
+  std::istringstream in(test::read_file(tmp.file("m.json")));
+  const SensorModel back = load_sensor_model_from(in, "memory.json");
+  EXPECT_EQ(back.histogram_bins, 17);
+  EXPECT_DOUBLE_EQ(back.max_range_m, 8.5);
+  std::istringstream bad(R"({"format": "evgrid-sensor-model", "version": 1, "bogus": 2})");
+  try {
+    (void)load_sensor_model_from(bad, "memory.json");
+    ADD_FAILURE() << "an unknown key was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "memory.json");
+    EXPECT_EQ(e.key(), "bogus");
+  }
 }
 
 TEST(SensorModelJson, MissingKeysKeepDefaults) {

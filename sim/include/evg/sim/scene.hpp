@@ -1,5 +1,6 @@
 #pragma once
 // A scene file (docs/scenes.md) parsed into the world plus everything a run needs.
+#include <istream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,6 +92,10 @@ struct Scene {
 /// throw evg::InputError naming the file, line and key; an unreadable scene file throws
 /// evg::IoError.
 [[nodiscard]] Scene load_scene(const std::string& path);
+/// The same parser on a scene file's text in a stream (an open file, or memory for the
+/// fuzzers). `path` is what errors name, and the files the scene names (meshes, textures,
+/// poses) resolve against its folder. load_scene() opens the file and calls this.
+[[nodiscard]] Scene load_scene_from(std::istream& in, const std::string& path);
 
 /// The small configuration tests use: fewer stops and headings, small images, coarse grid.
 void make_quick(Scene& scene);

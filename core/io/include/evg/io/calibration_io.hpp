@@ -4,6 +4,7 @@
 // (docs/calibration.md), and each camera's colour response relative to the reference camera.
 // JSON, "format": "evgrid-calibration", "schema_version": 2 (1: without the colour, still read).
 #include <array>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,9 @@ void write_calibration(const std::string& path, const CalibrationFile& calibrati
 /// Reads and checks a calibration file; throws evg::IoError / evg::InputError naming the file
 /// and key.
 [[nodiscard]] CalibrationFile read_calibration(const std::string& path);
+/// The same reader on a calibration file's text in a seekable stream (an open file, or memory
+/// for the fuzzers); `name` is what errors name. read_calibration() opens and calls this.
+[[nodiscard]] CalibrationFile read_calibration_from(std::istream& in, const std::string& name);
 
 /// The data set's reported rig replaced by `calibration`'s, and its images colour-corrected by
 /// the calibration's gammas when it has them and `colour` is true. Throws evg::InputError naming

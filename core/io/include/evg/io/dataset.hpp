@@ -3,6 +3,7 @@
 // read_dataset() gives what a robot would have: images, reported poses, reported calibration.
 // read_truth() gives what only the simulator knows; the mapper never calls it.
 #include <cstdint>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,9 @@ struct DatasetTruth {
 
 /// Reads DIR/dataset.json. Throws evg::IoError / evg::InputError naming the file and key.
 Dataset read_dataset(const std::string& dir);
+/// The same reader on the text of DIR/dataset.json in a seekable stream (an open file, or
+/// memory for the fuzzers); errors name DIR/dataset.json. read_dataset() opens and calls this.
+Dataset read_dataset_from(std::istream& dataset_json, const std::string& dir);
 /// Reads DIR/truth/truth.json.
 DatasetTruth read_truth(const std::string& dir);
 

@@ -3,6 +3,7 @@
 // the cells x fastest. Sparse per-cell colours live in a companion format.
 #include <array>
 #include <cstdint>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,11 @@ void write_grid(const std::string& path, const DenseGrid<std::uint8_t>& grid);
 GridFileInfo read_grid_info(const std::string& path);
 DenseGrid<float> read_grid_f32(const std::string& path);
 DenseGrid<std::uint8_t> read_grid_u8(const std::string& path);
+/// The same readers on a grid file's bytes in a seekable stream (an open file, or memory for
+/// the fuzzers); `name` is what errors name. The path readers open the file and call these.
+GridFileInfo read_grid_info_from(std::istream& in, const std::string& name);
+DenseGrid<float> read_grid_f32_from(std::istream& in, const std::string& name);
+DenseGrid<std::uint8_t> read_grid_u8_from(std::istream& in, const std::string& name);
 
 /// Colours of some cells of a grid, sorted by linear cell index (unique).
 struct SparseColours {
@@ -41,5 +47,6 @@ struct SparseColours {
 
 void write_colours(const std::string& path, const SparseColours& colours);
 SparseColours read_colours(const std::string& path);
+SparseColours read_colours_from(std::istream& in, const std::string& name);
 
 }  // namespace evg::io

@@ -2,6 +2,7 @@
 // The ranges file written by `evgrid stereo`: features, whole match curves and best ranges of
 // any number of views, in a compact versioned binary (docs/stereo.md, "Ranges file").
 #include <cstdint>
+#include <istream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ void write_ranges(const std::string& path, const RangesFile& ranges);
 /// Reads a ranges file. Throws evg::IoError naming the path on a bad magic, an unknown
 /// version, truncation or inconsistent counts.
 [[nodiscard]] RangesFile read_ranges(const std::string& path);
+/// The same reader on a ranges file's bytes in a seekable stream (an open file, or memory for
+/// the fuzzers); `name` is what errors name. read_ranges() opens the file and calls this.
+[[nodiscard]] RangesFile read_ranges_from(std::istream& in, const std::string& name);
 
 /// Takes the views with the given ids out of `file`, in that order. Throws evg::InputError
 /// naming `path` and `key` for an id the file holds no ranges of.

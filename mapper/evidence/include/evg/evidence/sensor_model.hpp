@@ -1,6 +1,7 @@
 #pragma once
 // The stereo sensor model: every shape parameter that turns a match curve into a cone of
 // log-odds evidence (docs/sensor-model.md derives each one). Saved and loaded as JSON.
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -75,5 +76,8 @@ struct SensorParameter {
 void save_sensor_model(const std::string& path, const SensorModel& model);
 /// Reads and validates a model file. Throws evg::IoError / evg::InputError.
 [[nodiscard]] SensorModel load_sensor_model(const std::string& path);
+/// The same reader on a model file's text in a seekable stream (an open file, or memory for
+/// the fuzzers); `name` is what errors name. load_sensor_model() opens and calls this.
+[[nodiscard]] SensorModel load_sensor_model_from(std::istream& in, const std::string& name);
 
 }  // namespace evg::mapper
