@@ -121,11 +121,7 @@ void write_poses(const std::string& path, const io::Dataset& dataset,
          {"T_world_rig_reported", pose_entry(view.T_world_rig)},
          {"T_world_rig", pose_entry(correction.at(view.stop) * view.T_world_rig)}});
   }
-  io::write_atomically(path, [&](const std::string& tmp) {
-    std::ofstream f(tmp);
-    f << j.dump(1) << "\n";
-    if (!f) throw IoError(path, "cannot write");
-  });
+  write_json_file(path, j);
 }
 
 void map_registered(const MapArgs& a, const io::Dataset& dataset,
@@ -191,10 +187,10 @@ void run_map_checked(const MapArgs& a) {
                               {"--save-model", a.save_model},
                               {"--poses-out", a.poses_out},
                               {"--rubber-sheet-out", a.sheet.out}},
-      {{"dataset", a.dataset_dir},
-       {"--calibration", a.calibration},
-       {"--model", a.model_path},
-       {"--ranges", a.ranges}});
+                             {{"dataset", a.dataset_dir},
+                              {"--calibration", a.calibration},
+                              {"--model", a.model_path},
+                              {"--ranges", a.ranges}});
   const io::Dataset dataset =
       read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const mapper::SensorModel model =

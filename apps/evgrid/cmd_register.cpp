@@ -75,11 +75,7 @@ void run_register(const RegisterArgs& a) {
     j["prepare_seconds"] = prepare_s;
     j["working_pyramid_seconds"] = target_s;
     j["weak_fraction"] = params.weak_fraction;
-    io::write_atomically(a.json_out, [&](const std::string& tmp) {
-      std::ofstream out(tmp);
-      out << j.dump(2) << "\n";
-      if (!out) throw IoError(a.json_out, "cannot write");
-    });
+    write_json_file(a.json_out, j, 2);
     std::printf("wrote %s\n", a.json_out.c_str());
   }
 }

@@ -232,14 +232,6 @@ void print_table(const nlohmann::json& rows) {
       "same: within 5 mm of the registration started at the truth\n");
 }
 
-void write_json(const std::string& path, const nlohmann::json& j) {
-  io::write_atomically(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp);
-    out << j.dump(1) << "\n";
-    if (!out) throw IoError(path, "cannot write");
-  });
-}
-
 struct PlotFailed {};
 
 void plot(const std::string& json, const std::string& png) {
@@ -451,7 +443,7 @@ void run_stress(const StressArgs& a) {
                                    {"max", percentile(secs, 1.0)}};
   io::make_output_directories(a.out);
   const std::string json_path = a.out + "/registration.json";
-  write_json(json_path, j);
+  write_json_file(json_path, j);
   print_table(rows);
   std::printf("%zu registrations, %.1f ms median, %.1f ms p90 (samples %zu); stereo %.1f s\n",
               all.size(), 1e3 * percentile(secs, 0.5), 1e3 * percentile(secs, 0.9), params.samples,

@@ -3,10 +3,12 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "evg/core/error.hpp"
+#include "evg/io/atomic_file.hpp"
 #include "evg/register/pose_text.hpp"
 #include "evg/register/register.hpp"
 
@@ -26,6 +28,15 @@ inline void add_residual_option(CLI::App& sub, std::string& residual) {
                  "match: P_partial - P_working through the same pyramid; one-minus: "
                  "1 - P_working (Cartographer's)")
       ->default_val("match");
+}
+
+/// Writes `j` (indented by `indent`) to `path` atomically. Throws evg::IoError.
+inline void write_json_file(const std::string& path, const nlohmann::json& j, int indent = 1) {
+  io::write_atomically(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp);
+    out << j.dump(indent) << "\n";
+    if (!out) throw IoError(path, "cannot write");
+  });
 }
 
 /// --normalise: the log-odds each map's median occupied cell is scaled to (0: off).
