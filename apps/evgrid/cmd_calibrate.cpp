@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
 #include "evg/calibrate/colour_calibration.hpp"
+#include "evg/calibrate/rig_check.hpp"
 #include "evg/calibrate/self_calibration.hpp"
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
@@ -22,6 +24,8 @@ namespace {
 struct CalibrateArgs {
   std::string dataset_dir, out, colour_samples;
   mapper::SelfCalibrationParams params;
+  mapper::RigCheckParams check;
+  bool no_check = false;
   mapper::ColourCalibrationParams colour;
   bool no_colour = false;
 };
@@ -87,18 +91,45 @@ void print_corrections(const mapper::RigRefinement& r, const Rig& rig) {
   }
 }
 
+void print_choice(const mapper::RigChoice& c, const Rig& rig) {
+  std::printf("fitted correction per camera [px] (tolerance %.2f):", c.tolerance_px);
+  for (std::size_t i = 0; i < c.correction_px.size(); ++i)
+    std::printf(" %s %.2f", rig.cameras[i].name.c_str(), c.correction_px[i]);
+  std::printf("\n");
+  if (c.reported.views > 0)
+    for (const auto& [name, g] : {std::pair{"reported", c.reported}, std::pair{"fitted", c.fitted}})
+      std::printf("rig check, %-8s rig: %d views, %d features, %d distinctive (%.4f), %d at "
+                  "the floor height (%.4f), median cost %.1f\n",
+                  name, g.views, g.features, g.distinct, g.distinct_fraction(), g.at_floor,
+                  g.floor_fraction(), g.median_cost);
+  std::printf("kept the %s rig: %s\n", c.kept_fitted ? "fitted" : "reported", c.reason.c_str());
+}
+
 void run_calibrate(const CalibrateArgs& a) {
   refuse_outputs_over_inputs({{"--out", a.out}, {"--colour-samples", a.colour_samples}},
                              {{"dataset", a.dataset_dir}});
   if (a.no_colour && !a.colour_samples.empty())
     throw InputError("calibrate", 0, "--colour-samples", "needs the colour fit (no --no-colour)");
   a.colour.validate("calibrate");
+  a.check.validate("calibrate");
   const io::Dataset dataset = io::read_dataset(a.dataset_dir);
   const mapper::SelfCalibration sc = mapper::self_calibrate(dataset, a.params, progress_printer());
+  mapper::RigChoice choice;
+  if (a.no_check) {
+    choice.kept_fitted = true;
+    choice.reason = "not checked (--no-check)";
+    for (std::size_t i = 0; i < dataset.rig.size(); ++i)
+      choice.correction_px.push_back(mapper::correction_size_px(
+          dataset.rig.cameras[i], sc.refinement.rig.cameras[i]));
+  } else {
+    choice = mapper::choose_rig(dataset, sc, a.params, a.check, progress_printer());
+  }
   io::CalibrationFile file;
   file.dataset = dataset.name;
   file.method = "self-calibration";
-  file.rig = sc.refinement.rig;
+  file.rig = choice.kept_fitted ? sc.refinement.rig : dataset.rig;
+  file.rig_choice = {choice.kept_fitted ? "fitted" : "reported", choice.reason,
+                     a.no_check ? 0.0 : choice.tolerance_px, choice.correction_px};
   file.rms_per_round_px = sc.rms_per_round_px;
   file.views = sc.views;
   file.observations = sc.refinement.observations;
@@ -109,12 +140,15 @@ void run_calibrate(const CalibrateArgs& a) {
   }
   io::write_calibration(a.out, file);
   if (!a.colour_samples.empty()) write_colour_samples(a.colour_samples, dataset, colour);
-  std::printf("self-calibration from %d views, %d matches (%d inliers) in the last round\n",
-              sc.views, sc.refinement.observations, sc.refinement.inliers);
+  std::printf(
+      "self-calibration from %d views, %d matches (%d inliers, %d on the floor) in the last "
+      "round\n",
+      sc.views, sc.refinement.observations, sc.refinement.inliers, sc.refinement.floor_points);
   std::printf("robust reprojection RMS per round [px]:");
   for (double v : sc.rms_per_round_px) std::printf(" %.3f", v);
   std::printf("\n");
   print_corrections(sc.refinement, dataset.rig);
+  print_choice(choice, dataset.rig);
   if (!a.no_colour) print_colour(file.colour, dataset.rig);
   std::printf("wrote %s\n", a.out.c_str());
 }
@@ -139,6 +173,15 @@ const RegisterCommand kCalibrate{
            ->capture_default_str();
        sub.add_option("--prior", p.prior_px, "prior width of each correction [px]")
            ->capture_default_str();
+       sub.add_option("--tolerance", a->check.tolerance_px,
+                      "the reported calibration is this close to the truth: refuse a fit that "
+                      "moves any pixel further [px]; 0: no limit")
+           ->capture_default_str();
+       sub.add_option("--check-views", a->check.views,
+                      "views the fit did not use, matched with both rigs to choose between them")
+           ->capture_default_str();
+       sub.add_flag("--no-check", a->no_check,
+                    "keep the fitted rig unchecked (no tolerance, no check views)");
        mapper::ColourCalibrationParams& k = a->colour;
        sub.add_option("--colour-views", k.views, "views whose plain images the gammas are fit to")
            ->capture_default_str();

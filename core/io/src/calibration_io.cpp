@@ -88,6 +88,17 @@ ColourCalibration colour_from_json(const json& j, std::size_t cameras, const std
   return c;
 }
 
+RigChoiceRecord rig_choice_from_json(const json& j, const std::string& file) {
+  RigChoiceRecord r;
+  r.kept = get<std::string>(j, "kept", file, "rig_choice");
+  if (r.kept != "fitted" && r.kept != "reported")
+    throw InputError(file, 0, "rig_choice.kept", "must be \"fitted\" or \"reported\"");
+  r.reason = get<std::string>(j, "reason", file, "rig_choice");
+  r.tolerance_px = get<double>(j, "tolerance_px", file, "rig_choice");
+  r.correction_px = get<std::vector<double>>(j, "correction_px", file, "rig_choice");
+  return r;
+}
+
 }  // namespace
 
 void write_calibration(const std::string& path, const CalibrationFile& c) {
@@ -108,6 +119,11 @@ void write_calibration(const std::string& path, const CalibrationFile& c) {
     validate_colour_gammas(k.gamma, path, "colour.gamma");
     j["colour"] = colour_to_json(k);
   }
+  if (!c.rig_choice.empty())
+    j["rig_choice"] = {{"kept", c.rig_choice.kept},
+                       {"reason", c.rig_choice.reason},
+                       {"tolerance_px", c.rig_choice.tolerance_px},
+                       {"correction_px", c.rig_choice.correction_px}};
   write_atomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp);
     out << j.dump(1) << "\n";
@@ -138,6 +154,7 @@ CalibrationFile read_calibration(const std::string& path) {
     const json colour = get<json>(j, "colour", path, "");
     if (!colour.is_null()) c.colour = colour_from_json(colour, c.rig.size(), path);
   }
+  if (j.contains("rig_choice")) c.rig_choice = rig_choice_from_json(j["rig_choice"], path);
   return c;
 }
 

@@ -63,6 +63,7 @@ SelfCalibration self_calibrate(const io::Dataset& dataset, const SelfCalibration
   const auto views = detail::pick_views(dataset, params.views, false);
   SelfCalibration out;
   out.views = int(views.size());
+  out.view_indices = views;
   Rig rig = dataset.rig;
   for (int round = 0; round < params.rounds; ++round) {
     const auto obs = gather(dataset, rig, views, params, std::size_t(round), progress);

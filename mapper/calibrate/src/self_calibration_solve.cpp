@@ -319,6 +319,7 @@ RigRefinement refine_rig(const Rig& rig, const std::vector<RigCorrespondence>& o
   for (int c = 0; c < pb.ncam(); ++c)
     out.corrections.push_back(to_correction(u.segment<kPerCamera>(kPerCamera * c)));
   out.observations = int(obs.size());
+  out.floor_points = int(floor_points);
   out.rms_after_px = robust_rms(out.rig, obs, points, k, &out.inliers);
   return out;
 }

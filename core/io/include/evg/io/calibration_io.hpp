@@ -25,6 +25,16 @@ struct ColourCalibration {
   [[nodiscard]] bool empty() const { return gamma.empty(); }
 };
 
+/// Which rig `evgrid calibrate` kept, the fitted or the reported one, and why
+/// (docs/calibration.md, "The guard"). Empty in files written before the guard.
+struct RigChoiceRecord {
+  std::string kept;                   ///< "fitted" or "reported"; empty: not recorded
+  std::string reason;                 ///< one sentence
+  double tolerance_px = 0.0;          ///< corrections beyond it are refused; 0: no limit
+  std::vector<double> correction_px;  ///< per camera, how far the fit moves its image [px]
+  [[nodiscard]] bool empty() const { return kept.empty(); }
+};
+
 struct CalibrationFile {
   std::string dataset;  ///< name of the data set it was made from
   std::string method;   ///< e.g. "self-calibration"
@@ -33,6 +43,7 @@ struct CalibrationFile {
   int views = 0;                         ///< views it was estimated from
   int observations = 0;                  ///< correspondences it was estimated from
   ColourCalibration colour;              ///< empty in files of schema 1: no colour correction
+  RigChoiceRecord rig_choice;            ///< optional key `rig_choice`
 };
 
 /// Writes atomically. Throws evg::IoError.

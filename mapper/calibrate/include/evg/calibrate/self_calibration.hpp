@@ -71,6 +71,7 @@ struct RigRefinement {
   double rms_after_px = 0.0;                  ///< after refinement [px]
   int observations = 0;                       ///< correspondences used
   int inliers = 0;                            ///< of which end within 3 huber widths
+  int floor_points = 0;                       ///< correspondences of known height
 };
 
 /// Refines every camera of `rig` so the correspondences agree. Correspondences alone leave a
@@ -91,6 +92,7 @@ struct RigRefinement {
 struct SelfCalibration {
   RigRefinement refinement;  ///< of the last round, relative to the reported rig
   int views = 0;
+  std::vector<std::size_t> view_indices;  ///< the data set views the fit used
   std::vector<double> rms_per_round_px;  ///< robust RMS, reported rig, then after each round
 };
 
