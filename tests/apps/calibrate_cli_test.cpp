@@ -42,7 +42,9 @@ evg::test::TempDir* CalibrateCli::tmp_ = nullptr;
 
 TEST_F(CalibrateCli, RefinesTheRigAndStereoAndMapUseIt) {
   const std::string cal = tmp_->file("calibration.json");
-  CliRun r = evgrid("calibrate " + dataset() + " --out " + cal, *tmp_);
+  // The quick run's fit moves cam2 by 5.7 px, beyond the default tolerance of 4 px (8 views
+  // of 160 x 120 pixels hold 39 floor points); without the limit, the check keeps it.
+  CliRun r = evgrid("calibrate " + dataset() + " --out " + cal + " --tolerance 0", *tmp_);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("reprojection RMS"), std::string::npos) << r.output;
   const evg::io::CalibrationFile c = evg::io::read_calibration(cal);
@@ -50,6 +52,14 @@ TEST_F(CalibrateCli, RefinesTheRigAndStereoAndMapUseIt) {
   EXPECT_LT(c.rms_per_round_px.back(), 0.6 * c.rms_per_round_px.front());
   const evg::io::Dataset reported = evg::io::read_dataset(dataset());
   EXPECT_NE(c.rig.cameras[1].model.k1, reported.rig.cameras[1].model.k1);
+  // The guard kept the fit and says so, in the log and in the file; the quick run has 8 views,
+  // all used by the fit, so the check ran on the fit's own.
+  EXPECT_EQ(c.rig_choice.kept, "fitted") << c.rig_choice.reason;
+  EXPECT_NE(r.output.find("kept the fitted rig"), std::string::npos) << r.output;
+  EXPECT_NE(c.rig_choice.reason.find("the fit's own views"), std::string::npos)
+      << c.rig_choice.reason;
+  ASSERT_EQ(c.rig_choice.correction_px.size(), 3u);
+  EXPECT_EQ(c.rig_choice.tolerance_px, 0.0);
   // The quick hallway's gammas differ from 1 by up to 0.25 per camera; the fit comes within
   // 0.01 of their ratio to cam0's.
   ASSERT_FALSE(c.colour.empty());
@@ -89,6 +99,25 @@ TEST_F(CalibrateCli, NoColourWritesACalibrationWithoutGammas) {
       evgrid("calibrate " + dataset() + " --out " + cal + " --no-colour --rounds 1", *tmp_);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(evg::io::read_calibration(cal).colour.empty());
+}
+
+TEST_F(CalibrateCli, AFitBeyondTheToleranceLeavesTheReportedRig) {
+  const std::string cal = tmp_->file("refused.json");
+  const CliRun r = evgrid("calibrate " + dataset() + " --out " + cal +
+                              " --no-colour --rounds 1 --tolerance 0.01 --check-views 2",
+                          *tmp_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("kept the reported rig"), std::string::npos) << r.output;
+  const evg::io::CalibrationFile c = evg::io::read_calibration(cal);
+  EXPECT_EQ(c.rig_choice.kept, "reported");
+  EXPECT_NE(c.rig_choice.reason.find("tolerance of 0.01 px"), std::string::npos)
+      << c.rig_choice.reason;
+  EXPECT_DOUBLE_EQ(c.rig_choice.tolerance_px, 0.01);
+  const evg::io::Dataset reported = evg::io::read_dataset(dataset());
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(c.rig.cameras[i].model.k1, reported.rig.cameras[i].model.k1);
+    EXPECT_GT(c.rig_choice.correction_px[i], 0.01);
+  }
 }
 
 TEST_F(CalibrateCli, AMismatchedCalibrationIsRefusedNamingTheFile) {

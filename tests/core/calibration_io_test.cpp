@@ -70,6 +70,29 @@ TEST(CalibrationIo, RoundTripKeepsTheRigAndItsStatistics) {
   EXPECT_EQ(rig_from_json_text(rig_to_json_text(in.rig), "x").cameras[2].model.k1, 0.0123);
 }
 
+TEST(CalibrationIo, RoundTripKeepsWhichRigWasKeptAndWhy) {
+  test::TempDir dir;
+  CalibrationFile in = sample();
+  EXPECT_TRUE(read_calibration((write_calibration(dir.file("none.json"), in), dir.file("none.json")))
+                  .rig_choice.empty());  // files without the key read as "not recorded"
+  in.rig_choice = {"reported", "beyond the tolerance", 4.0, {6.31, 8.09, 5.39}};
+  write_calibration(dir.file("c.json"), in);
+  const CalibrationFile out = read_calibration(dir.file("c.json"));
+  EXPECT_EQ(out.rig_choice.kept, "reported");
+  EXPECT_EQ(out.rig_choice.reason, "beyond the tolerance");
+  EXPECT_EQ(out.rig_choice.tolerance_px, 4.0);
+  EXPECT_EQ(out.rig_choice.correction_px, (std::vector<double>{6.31, 8.09, 5.39}));
+  std::string text = read_text(dir.file("c.json"));
+  text.replace(text.find("\"reported\""), 10, "\"maybe\"");
+  write_text(dir.file("bad.json"), text);
+  try {
+    (void)read_calibration(dir.file("bad.json"));
+    ADD_FAILURE() << "a kept rig other than fitted or reported was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("rig_choice.kept"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CalibrationIo, RoundTripKeepsTheColourGammas) {
   test::TempDir dir;
   const CalibrationFile in = with_colour();

@@ -103,7 +103,8 @@ RigAgreement measure_agreement(const Rig& rig, const std::vector<CheckShot>& sho
 
 RigChoice decide_rig(const Rig& reported, const Rig& fitted, const std::vector<CheckShot>& shots,
                      double floor_z, const SelfCalibrationParams& params,
-                     const RigCheckParams& check, const ProgressFn& progress) {
+                     const RigCheckParams& check, const ProgressFn& progress,
+                     const std::string& shots_are) {
   check.validate();
   if (fitted.size() != reported.size() || reported.size() == 0)
     throw InputError("rig check", 0, "rig", "the fitted and the reported rig differ in cameras");
@@ -122,7 +123,7 @@ RigChoice decide_rig(const Rig& reported, const Rig& fitted, const std::vector<C
   const std::string scores =
       shots.empty() ? std::string()
                     : " (on " + std::to_string(shots.size()) +
-                          " views the fit did not use: median match cost " +
+                          " " + shots_are + ": median match cost " +
                           format_px(c.fitted.median_cost) + " fitted, " +
                           format_px(c.reported.median_cost) + " reported; at the floor height " +
                           format_fraction(c.fitted.floor_fraction()) + " fitted, " +
@@ -134,7 +135,7 @@ RigChoice decide_rig(const Rig& reported, const Rig& fitted, const std::vector<C
     return c;
   }
   if (shots.empty()) {
-    c.reason = "no view left that the fit did not use, so nothing to check the fit on";
+    c.reason = "no view to check the fit on";
     return c;
   }
   // Both must hold: the matches see the cameras' relative geometry, the floor what the
@@ -154,16 +155,21 @@ RigChoice choose_rig(const io::Dataset& dataset, const SelfCalibration& fit,
                      const SelfCalibrationParams& params, const RigCheckParams& check,
                      const ProgressFn& progress) {
   check.validate();
-  RigChoice c;
-  c.check_views = check_views(dataset, fit.view_indices, check.views);
+  std::vector<std::size_t> views = check_views(dataset, fit.view_indices, check.views);
+  // A run too short to leave a view over: the fit's own views, a weaker check (their matches
+  // made the fit) that still sees the floor.
+  const bool own = views.empty();
+  if (own) views = check_views(dataset, {}, check.views);
   std::vector<CheckShot> shots;
   const std::vector<int> cameras = StereoRanger(dataset.rig, params.stereo).cameras();
-  for (std::size_t v : c.check_views)
+  for (std::size_t v : views)
     shots.push_back({read_textured_images(dataset, v, cameras), dataset.views[v].T_world_rig});
-  RigChoice d =
-      decide_rig(dataset.rig, fit.refinement.rig, shots, dataset.floor_z, params, check, progress);
-  d.check_views = std::move(c.check_views);
-  return d;
+  RigChoice c = decide_rig(dataset.rig, fit.refinement.rig, shots, dataset.floor_z, params, check,
+                           progress, own ? "of the fit's own views (none was left over)"
+                                         : "views the fit did not use");
+  c.check_views = std::move(views);
+  c.check_on_fit_views = own;
+  return c;
 }
 
 }  // namespace evg::mapper

@@ -110,7 +110,7 @@ TEST(DecideRig, RefusesAFitBeyondTheTolerance) {
   check.tolerance_px = 0.0;
   const RigChoice unlimited = decide_rig(reported, fitted, {}, kFloorZ, fast_params(), check);
   EXPECT_FALSE(unlimited.kept_fitted);
-  EXPECT_NE(unlimited.reason.find("no view"), std::string::npos) << unlimited.reason;
+  EXPECT_EQ(unlimited.reason, "no view to check the fit on");
 }
 
 /// The truth off by about the two pixels a reported calibration is stated to be off by.

@@ -70,6 +70,7 @@ struct RigChoice {
   std::vector<double> correction_px;   ///< per camera, correction_size_px of the fitted rig
   double tolerance_px = 0.0;
   std::vector<std::size_t> check_views;  ///< data set view indices matched with both rigs
+  bool check_on_fit_views = false;       ///< none was left over: checked on the fit's own
   RigAgreement reported, fitted;         ///< empty when there were no views to check on
 };
 
@@ -100,9 +101,11 @@ struct CheckShot {
 [[nodiscard]] RigChoice decide_rig(const Rig& reported, const Rig& fitted,
                                    const std::vector<CheckShot>& shots, double floor_z,
                                    const SelfCalibrationParams& params,
-                                   const RigCheckParams& check, const ProgressFn& progress = {});
+                                   const RigCheckParams& check, const ProgressFn& progress = {},
+                                   const std::string& shots_are = "views the fit did not use");
 
-/// decide_rig between the data set's reported rig and `fit`'s, on check_views() of the data set.
+/// decide_rig between the data set's reported rig and `fit`'s, on check_views() of the data set;
+/// on the fit's own views where the fit used every view.
 [[nodiscard]] RigChoice choose_rig(const io::Dataset& dataset, const SelfCalibration& fit,
                                    const SelfCalibrationParams& params,
                                    const RigCheckParams& check, const ProgressFn& progress = {});
