@@ -22,7 +22,7 @@ namespace evg::app {
 namespace {
 
 struct CalibrateArgs {
-  std::string dataset_dir, out, colour_samples;
+  std::string dataset_dir, out, colour_samples, fitted;
   mapper::SelfCalibrationParams params;
   mapper::RigCheckParams check;
   bool no_check = false;
@@ -105,15 +105,35 @@ void print_choice(const mapper::RigChoice& c, const Rig& rig) {
   std::printf("kept the %s rig: %s\n", c.kept_fitted ? "fitted" : "reported", c.reason.c_str());
 }
 
+// --fitted FILE: the rig of a calibration file made before, as if the fit had just made it on
+// the views it uses with these parameters, so that the guard can check it without fitting again.
+mapper::SelfCalibration fitted_before(const io::Dataset& dataset, const std::string& path,
+                                      const mapper::SelfCalibrationParams& params) {
+  const io::CalibrationFile f = io::read_calibration(path);
+  io::Dataset check = dataset;
+  io::apply_calibration(check, f, path, false);  // refuses a rig that does not fit the data set
+  mapper::SelfCalibration sc;
+  sc.refinement.rig = f.rig;
+  sc.refinement.observations = f.observations;
+  sc.views = f.views;
+  sc.view_indices = mapper::self_calibration_views(dataset, params);
+  sc.rms_per_round_px = f.rms_per_round_px;
+  return sc;
+}
+
 void run_calibrate(const CalibrateArgs& a) {
   refuse_outputs_over_inputs({{"--out", a.out}, {"--colour-samples", a.colour_samples}},
-                             {{"dataset", a.dataset_dir}});
+                             {{"dataset", a.dataset_dir}, {"--fitted", a.fitted}});
+  if (!a.fitted.empty() && a.no_check)
+    throw InputError("calibrate", 0, "--fitted", "is there to be checked (no --no-check)");
   if (a.no_colour && !a.colour_samples.empty())
     throw InputError("calibrate", 0, "--colour-samples", "needs the colour fit (no --no-colour)");
   a.colour.validate("calibrate");
   a.check.validate("calibrate");
   const io::Dataset dataset = io::read_dataset(a.dataset_dir);
-  const mapper::SelfCalibration sc = mapper::self_calibrate(dataset, a.params, progress_printer());
+  const mapper::SelfCalibration sc = a.fitted.empty()
+                                         ? mapper::self_calibrate(dataset, a.params, progress_printer())
+                                         : fitted_before(dataset, a.fitted, a.params);
   mapper::RigChoice choice;
   if (a.no_check) {
     choice.kept_fitted = true;
@@ -180,6 +200,9 @@ const RegisterCommand kCalibrate{
        sub.add_option("--check-views", a->check.views,
                       "views the fit did not use, matched with both rigs to choose between them")
            ->capture_default_str();
+       sub.add_option("--fitted", a->fitted,
+                      "check the rig of this calibration file (fitted before with the same "
+                      "--views) instead of fitting again");
        sub.add_flag("--no-check", a->no_check,
                     "keep the fitted rig unchecked (no tolerance, no check views)");
        mapper::ColourCalibrationParams& k = a->colour;

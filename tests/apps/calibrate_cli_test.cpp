@@ -120,6 +120,30 @@ TEST_F(CalibrateCli, AFitBeyondTheToleranceLeavesTheReportedRig) {
   }
 }
 
+TEST_F(CalibrateCli, AFitMadeBeforeIsCheckedAsTheFitWouldBe) {
+  const std::string fit = tmp_->file("fit-once.json"), again = tmp_->file("checked.json");
+  const std::string common = " --no-colour --rounds 1 --tolerance 0";
+  CliRun r = evgrid("calibrate " + dataset() + " --out " + fit + common, *tmp_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = evgrid("calibrate " + dataset() + " --out " + again + common + " --fitted " + fit, *tmp_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("self-calibration round"), std::string::npos) << r.output;  // no fit
+  const evg::io::CalibrationFile a = evg::io::read_calibration(fit),
+                                 b = evg::io::read_calibration(again);
+  EXPECT_EQ(b.rig_choice.kept, a.rig_choice.kept);
+  EXPECT_EQ(b.rig_choice.reason, a.rig_choice.reason);
+  ASSERT_EQ(b.rig_choice.correction_px.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i)  // the rig went through the file's decimal text
+    EXPECT_NEAR(b.rig_choice.correction_px[i], a.rig_choice.correction_px[i], 1e-9);
+  EXPECT_NEAR(b.rig.cameras[2].model.k1, a.rig.cameras[2].model.k1, 1e-15);
+  // --fitted is for checking: not with --no-check, and never the output.
+  r = evgrid("calibrate " + dataset() + " --out " + again + " --fitted " + fit + " --no-check",
+             *tmp_);
+  EXPECT_EQ(r.status, 2) << r.output;
+  r = evgrid("calibrate " + dataset() + " --out " + fit + " --fitted " + fit, *tmp_);
+  EXPECT_EQ(r.status, 2) << r.output;
+}
+
 TEST_F(CalibrateCli, AMismatchedCalibrationIsRefusedNamingTheFile) {
   const std::string cal = tmp_->file("two_cameras.json");
   evg::io::CalibrationFile c;

@@ -8,6 +8,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/stereo/stereo.hpp"
+#include "pick_views.hpp"
 
 namespace evg::mapper {
 namespace {
@@ -149,6 +150,11 @@ RigChoice decide_rig(const Rig& reported, const Rig& fitted, const std::vector<C
              : !agrees     ? "the fitted rig makes the cameras agree no better" + scores
                            : "the fitted rig puts fewer ranges at the floor height" + scores;
   return c;
+}
+
+std::vector<std::size_t> self_calibration_views(const io::Dataset& dataset,
+                                                const SelfCalibrationParams& params) {
+  return detail::pick_views(dataset, params.views, false);
 }
 
 RigChoice choose_rig(const io::Dataset& dataset, const SelfCalibration& fit,

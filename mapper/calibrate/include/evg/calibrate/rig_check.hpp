@@ -104,6 +104,11 @@ struct CheckShot {
                                    const RigCheckParams& check, const ProgressFn& progress = {},
                                    const std::string& shots_are = "views the fit did not use");
 
+/// The views self_calibrate fits with `params` (to check a rig fitted before, on the views that
+/// fit left over).
+[[nodiscard]] std::vector<std::size_t> self_calibration_views(const io::Dataset& dataset,
+                                                              const SelfCalibrationParams& params);
+
 /// decide_rig between the data set's reported rig and `fit`'s, on check_views() of the data set;
 /// on the fit's own views where the fit used every view.
 [[nodiscard]] RigChoice choose_rig(const io::Dataset& dataset, const SelfCalibration& fit,
