@@ -42,8 +42,8 @@ evg::test::TempDir* CalibrateCli::tmp_ = nullptr;
 
 TEST_F(CalibrateCli, RefinesTheRigAndStereoAndMapUseIt) {
   const std::string cal = tmp_->file("calibration.json");
-  // The quick run's fit moves cam2 by 5.7 px, beyond the default tolerance of 4 px (8 views
-  // of 160 x 120 pixels hold 39 floor points); without the limit, the check keeps it.
+  // No limit on the correction: the check alone decides (the quick run's fit moves cam2 by 5.7
+  // px, within the default 8 px).
   CliRun r = evgrid("calibrate " + dataset() + " --out " + cal + " --tolerance 0", *tmp_);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("reprojection RMS"), std::string::npos) << r.output;
