@@ -28,8 +28,8 @@ namespace evg::mapper {
 struct RigCheckParams {
   /// A correction that moves any pixel of a camera further than this is refused [px]; 0: no
   /// limit. The reported calibration is stated to be off by up to about 2 px (docs/simulate.md);
-  /// a fit that helps can land 5 to 6 px from the truth by this measure, mostly along a common
-  /// pitch that stereo does not see (docs/calibration.md): four times the statement.
+  /// a fit that helps can land 5 to 6 px from the truth by this measure, along its weak
+  /// directions (docs/calibration.md): four times the statement.
   double tolerance_px = 8.0;
   int views = 8;  ///< views not used by the fit, spread over the run, matched with both rigs
   /// A range within this of the floor height counts as on the floor [m].
