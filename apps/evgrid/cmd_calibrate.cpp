@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <utility>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "command.hpp"
 #include "evg/calibrate/colour_calibration.hpp"
@@ -98,10 +98,11 @@ void print_choice(const mapper::RigChoice& c, const Rig& rig) {
   std::printf("\n");
   if (c.reported.views > 0)
     for (const auto& [name, g] : {std::pair{"reported", c.reported}, std::pair{"fitted", c.fitted}})
-      std::printf("rig check, %-8s rig: %d views, %d features, %d distinctive (%.4f), %d at "
-                  "the floor height (%.4f), median cost %.1f\n",
-                  name, g.views, g.features, g.distinct, g.distinct_fraction(), g.at_floor,
-                  g.floor_fraction(), g.median_cost);
+      std::printf(
+          "rig check, %-8s rig: %d views, %d features, %d distinctive (%.4f), %d at "
+          "the floor height (%.4f), median cost %.1f\n",
+          name, g.views, g.features, g.distinct, g.distinct_fraction(), g.at_floor,
+          g.floor_fraction(), g.median_cost);
   std::printf("kept the %s rig: %s\n", c.kept_fitted ? "fitted" : "reported", c.reason.c_str());
 }
 
@@ -131,16 +132,16 @@ void run_calibrate(const CalibrateArgs& a) {
   a.colour.validate("calibrate");
   a.check.validate("calibrate");
   const io::Dataset dataset = io::read_dataset(a.dataset_dir);
-  const mapper::SelfCalibration sc = a.fitted.empty()
-                                         ? mapper::self_calibrate(dataset, a.params, progress_printer())
-                                         : fitted_before(dataset, a.fitted, a.params);
+  const mapper::SelfCalibration sc =
+      a.fitted.empty() ? mapper::self_calibrate(dataset, a.params, progress_printer())
+                       : fitted_before(dataset, a.fitted, a.params);
   mapper::RigChoice choice;
   if (a.no_check) {
     choice.kept_fitted = true;
     choice.reason = "not checked (--no-check)";
     for (std::size_t i = 0; i < dataset.rig.size(); ++i)
-      choice.correction_px.push_back(mapper::correction_size_px(
-          dataset.rig.cameras[i], sc.refinement.rig.cameras[i]));
+      choice.correction_px.push_back(
+          mapper::correction_size_px(dataset.rig.cameras[i], sc.refinement.rig.cameras[i]));
   } else {
     choice = mapper::choose_rig(dataset, sc, a.params, a.check, progress_printer());
   }

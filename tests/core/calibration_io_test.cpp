@@ -73,8 +73,9 @@ TEST(CalibrationIo, RoundTripKeepsTheRigAndItsStatistics) {
 TEST(CalibrationIo, RoundTripKeepsWhichRigWasKeptAndWhy) {
   test::TempDir dir;
   CalibrationFile in = sample();
-  EXPECT_TRUE(read_calibration((write_calibration(dir.file("none.json"), in), dir.file("none.json")))
-                  .rig_choice.empty());  // files without the key read as "not recorded"
+  EXPECT_TRUE(
+      read_calibration((write_calibration(dir.file("none.json"), in), dir.file("none.json")))
+          .rig_choice.empty());  // files without the key read as "not recorded"
   in.rig_choice = {"reported", "beyond the tolerance", 4.0, {6.31, 8.09, 5.39}};
   write_calibration(dir.file("c.json"), in);
   const CalibrationFile out = read_calibration(dir.file("c.json"));

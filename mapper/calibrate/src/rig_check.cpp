@@ -75,9 +75,9 @@ std::vector<std::size_t> check_views(const io::Dataset& dataset,
   return out;
 }
 
-RigAgreement measure_agreement(const Rig& rig, const std::vector<CheckShot>& shots,
-                               double floor_z, const SelfCalibrationParams& params,
-                               const RigCheckParams& check, const ProgressFn& progress) {
+RigAgreement measure_agreement(const Rig& rig, const std::vector<CheckShot>& shots, double floor_z,
+                               const SelfCalibrationParams& params, const RigCheckParams& check,
+                               const ProgressFn& progress) {
   const StereoRanger ranger(rig, params.stereo);
   RigAgreement a;
   std::vector<float> costs;
@@ -122,13 +122,12 @@ RigChoice decide_rig(const Rig& reported, const Rig& fitted, const std::vector<C
     c.fitted = measure_agreement(fitted, shots, floor_z, params, check, progress);
   }
   const std::string scores =
-      shots.empty() ? std::string()
-                    : " (on " + std::to_string(shots.size()) +
-                          " " + shots_are + ": median match cost " +
-                          format_px(c.fitted.median_cost) + " fitted, " +
-                          format_px(c.reported.median_cost) + " reported; at the floor height " +
-                          format_fraction(c.fitted.floor_fraction()) + " fitted, " +
-                          format_fraction(c.reported.floor_fraction()) + " reported)";
+      shots.empty()
+          ? std::string()
+          : " (on " + std::to_string(shots.size()) + " " + shots_are + ": median match cost " +
+                format_px(c.fitted.median_cost) + " fitted, " + format_px(c.reported.median_cost) +
+                " reported; at the floor height " + format_fraction(c.fitted.floor_fraction()) +
+                " fitted, " + format_fraction(c.reported.floor_fraction()) + " reported)";
   if (check.tolerance_px > 0 && c.correction_px[worst] > check.tolerance_px) {
     c.reason = "the fit moves " + reported.cameras[worst].name + "'s image by " +
                format_px(c.correction_px[worst]) + " px, beyond the stated tolerance of " +
@@ -146,9 +145,10 @@ RigChoice decide_rig(const Rig& reported, const Rig& fitted, const std::vector<C
   const bool floor = c.fitted.floor_fraction() >= c.reported.floor_fraction();
   c.kept_fitted = agrees && floor;
   c.reason = c.kept_fitted ? "the fitted rig makes the cameras agree better and puts at least as "
-                             "many ranges at the floor height" + scores
-             : !agrees     ? "the fitted rig makes the cameras agree no better" + scores
-                           : "the fitted rig puts fewer ranges at the floor height" + scores;
+                             "many ranges at the floor height" +
+                                 scores
+             : !agrees ? "the fitted rig makes the cameras agree no better" + scores
+                       : "the fitted rig puts fewer ranges at the floor height" + scores;
   return c;
 }
 
@@ -170,9 +170,9 @@ RigChoice choose_rig(const io::Dataset& dataset, const SelfCalibration& fit,
   const std::vector<int> cameras = StereoRanger(dataset.rig, params.stereo).cameras();
   for (std::size_t v : views)
     shots.push_back({read_textured_images(dataset, v, cameras), dataset.views[v].T_world_rig});
-  RigChoice c = decide_rig(dataset.rig, fit.refinement.rig, shots, dataset.floor_z, params, check,
-                           progress, own ? "of the fit's own views (none was left over)"
-                                         : "views the fit did not use");
+  RigChoice c =
+      decide_rig(dataset.rig, fit.refinement.rig, shots, dataset.floor_z, params, check, progress,
+                 own ? "of the fit's own views (none was left over)" : "views the fit did not use");
   c.check_views = std::move(views);
   c.check_on_fit_views = own;
   return c;

@@ -128,9 +128,8 @@ TEST(DecideRig, KeepsAFitThatMendsARealError) {
   const Rig truth = small_rig();
   const Rig reported = reported_rig(truth);
   // A fit that found the truth, checked on glimpses of a corridor.
-  const RigChoice c =
-      decide_rig(reported, truth, corridor_shots(truth, {0.2, -0.25}, 0.2), kFloorZ,
-                 fast_params(), {});
+  const RigChoice c = decide_rig(reported, truth, corridor_shots(truth, {0.2, -0.25}, 0.2), kFloorZ,
+                                 fast_params(), {});
   EXPECT_TRUE(c.kept_fitted) << c.reason;
   EXPECT_LT(c.fitted.median_cost, c.reported.median_cost);
   EXPECT_GE(c.fitted.floor_fraction(), c.reported.floor_fraction());
@@ -138,7 +137,6 @@ TEST(DecideRig, KeepsAFitThatMendsARealError) {
   EXPECT_EQ(c.reported.views, 2);
   // The correction is the reported rig's error, within the stated 2 px.
   for (double px : c.correction_px) EXPECT_LT(px, 2.5);
-  std::printf("%s\n", c.reason.c_str());
 }
 
 TEST(DecideRig, RefusesARigTheMatchesLikeButTheFloorDoesNot) {
@@ -156,7 +154,6 @@ TEST(DecideRig, RefusesARigTheMatchesLikeButTheFloorDoesNot) {
   EXPECT_LT(c.fitted.floor_fraction(), 0.5 * c.reported.floor_fraction());
   EXPECT_FALSE(c.kept_fitted);
   EXPECT_NE(c.reason.find("floor"), std::string::npos) << c.reason;
-  std::printf("%s\n", c.reason.c_str());
 }
 
 TEST(CheckViews, SkipTheFitsViewsAndSpreadOverHeadings) {

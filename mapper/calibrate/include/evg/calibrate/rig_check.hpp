@@ -67,8 +67,8 @@ struct RigAgreement {
 /// The guard's decision and what it was based on.
 struct RigChoice {
   bool kept_fitted = false;
-  std::string reason;                  ///< one sentence, for the log and the calibration file
-  std::vector<double> correction_px;   ///< per camera, correction_size_px of the fitted rig
+  std::string reason;                 ///< one sentence, for the log and the calibration file
+  std::vector<double> correction_px;  ///< per camera, correction_size_px of the fitted rig
   double tolerance_px = 0.0;
   std::vector<std::size_t> check_views;  ///< data set view indices matched with both rigs
   bool check_on_fit_views = false;       ///< none was left over: checked on the fit's own
@@ -78,8 +78,7 @@ struct RigChoice {
 /// Ground views with textured images that are not in `used`, `count` of them spread evenly
 /// over the run and, view by view, over the headings of a stop.
 [[nodiscard]] std::vector<std::size_t> check_views(const io::Dataset& dataset,
-                                                   const std::vector<std::size_t>& used,
-                                                   int count);
+                                                   const std::vector<std::size_t>& used, int count);
 
 /// One view to check a rig on: its raw textured images (one per rig camera) and its pose.
 struct CheckShot {
@@ -101,8 +100,8 @@ struct CheckShot {
 /// empty.
 [[nodiscard]] RigChoice decide_rig(const Rig& reported, const Rig& fitted,
                                    const std::vector<CheckShot>& shots, double floor_z,
-                                   const SelfCalibrationParams& params,
-                                   const RigCheckParams& check, const ProgressFn& progress = {},
+                                   const SelfCalibrationParams& params, const RigCheckParams& check,
+                                   const ProgressFn& progress = {},
                                    const std::string& shots_are = "views the fit did not use");
 
 /// The views self_calibrate fits with `params` (to check a rig fitted before, on the views that
@@ -113,7 +112,7 @@ struct CheckShot {
 /// decide_rig between the data set's reported rig and `fit`'s, on check_views() of the data set;
 /// on the fit's own views where the fit used every view.
 [[nodiscard]] RigChoice choose_rig(const io::Dataset& dataset, const SelfCalibration& fit,
-                                   const SelfCalibrationParams& params,
-                                   const RigCheckParams& check, const ProgressFn& progress = {});
+                                   const SelfCalibrationParams& params, const RigCheckParams& check,
+                                   const ProgressFn& progress = {});
 
 }  // namespace evg::mapper

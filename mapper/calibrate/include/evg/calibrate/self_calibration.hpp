@@ -93,7 +93,7 @@ struct SelfCalibration {
   RigRefinement refinement;  ///< of the last round, relative to the reported rig
   int views = 0;
   std::vector<std::size_t> view_indices;  ///< the data set views the fit used
-  std::vector<double> rms_per_round_px;  ///< robust RMS, reported rig, then after each round
+  std::vector<double> rms_per_round_px;   ///< robust RMS, reported rig, then after each round
 };
 
 /// Matches `params.views` views of the data set, refines its reported rig, and repeats.
