@@ -195,8 +195,8 @@ const RegisterCommand kCalibrate{
        sub.add_option("--prior", p.prior_px, "prior width of each correction [px]")
            ->capture_default_str();
        sub.add_option("--tolerance", a->check.tolerance_px,
-                      "the reported calibration is this close to the truth: refuse a fit that "
-                      "moves any pixel further [px]; 0: no limit")
+                      "refuse a fit that moves any pixel further than this from where the "
+                      "reported rig puts it [px]; 0: no limit")
            ->capture_default_str();
        sub.add_option("--check-views", a->check.views,
                       "views the fit did not use, matched with both rigs to choose between them")
