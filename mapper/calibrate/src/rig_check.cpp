@@ -128,27 +128,33 @@ RigChoice decide_rig(const Rig& reported, const Rig& fitted, const std::vector<C
                 format_px(c.fitted.median_cost) + " fitted, " + format_px(c.reported.median_cost) +
                 " reported; at the floor height " + format_fraction(c.fitted.floor_fraction()) +
                 " fitted, " + format_fraction(c.reported.floor_fraction()) + " reported)";
-  if (check.tolerance_px > 0 && c.correction_px[worst] > check.tolerance_px) {
-    c.reason = "the fit moves " + reported.cameras[worst].name + "'s image by " +
-               format_px(c.correction_px[worst]) + " px, beyond the stated tolerance of " +
-               format_px(check.tolerance_px) + " px" + scores;
-    return c;
-  }
+  // Every test that fails is named, so the record says all that is wrong with a fit.
+  std::vector<std::string> failed;
+  if (check.tolerance_px > 0 && c.correction_px[worst] > check.tolerance_px)
+    failed.push_back("the fit moves " + reported.cameras[worst].name + "'s image by " +
+                     format_px(c.correction_px[worst]) + " px, beyond the tolerance of " +
+                     format_px(check.tolerance_px) + " px");
   if (shots.empty()) {
-    c.reason = "no view to check the fit on";
-    return c;
+    failed.push_back("there is no view to check the fit on");
+  } else {
+    // Both must hold: the matches see the cameras' relative geometry, the floor what the
+    // matches cannot see; a fit better at one and worse at the other has moved along a weak
+    // direction.
+    if (!(c.fitted.median_cost < c.reported.median_cost))
+      failed.push_back("the fitted rig makes the cameras agree no better");
+    if (!(c.fitted.floor_fraction() >= c.reported.floor_fraction()))
+      failed.push_back("the fitted rig puts fewer ranges at the floor height");
   }
-  // Both must hold: the matches see the cameras' relative geometry, the floor what the
-  // matches cannot see; a fit better at one and worse at the other has moved along a weak
-  // direction.
-  const bool agrees = c.fitted.median_cost < c.reported.median_cost;
-  const bool floor = c.fitted.floor_fraction() >= c.reported.floor_fraction();
-  c.kept_fitted = agrees && floor;
-  c.reason = c.kept_fitted ? "the fitted rig makes the cameras agree better and puts at least as "
-                             "many ranges at the floor height" +
-                                 scores
-             : !agrees ? "the fitted rig makes the cameras agree no better" + scores
-                       : "the fitted rig puts fewer ranges at the floor height" + scores;
+  c.kept_fitted = failed.empty();
+  if (c.kept_fitted) {
+    c.reason =
+        "the fitted rig makes the cameras agree better and puts at least as many ranges "
+        "at the floor height";
+  } else {
+    c.reason = failed[0];
+    for (std::size_t i = 1; i < failed.size(); ++i) c.reason += "; " + failed[i];
+  }
+  c.reason += scores;
   return c;
 }
 

@@ -110,7 +110,7 @@ TEST(DecideRig, RefusesAFitBeyondTheTolerance) {
   check.tolerance_px = 0.0;
   const RigChoice unlimited = decide_rig(reported, fitted, {}, kFloorZ, fast_params(), check);
   EXPECT_FALSE(unlimited.kept_fitted);
-  EXPECT_EQ(unlimited.reason, "no view to check the fit on");
+  EXPECT_EQ(unlimited.reason, "there is no view to check the fit on");
 }
 
 /// The truth off by about the two pixels a reported calibration is stated to be off by.
@@ -153,7 +153,7 @@ TEST(DecideRig, RefusesARigTheMatchesLikeButTheFloorDoesNot) {
   EXPECT_LT(c.fitted.median_cost, c.reported.median_cost);
   EXPECT_LT(c.fitted.floor_fraction(), 0.5 * c.reported.floor_fraction());
   EXPECT_FALSE(c.kept_fitted);
-  EXPECT_NE(c.reason.find("floor"), std::string::npos) << c.reason;
+  EXPECT_EQ(c.reason.find("the fitted rig puts fewer ranges at the floor height"), 0u) << c.reason;
 }
 
 TEST(CheckViews, SkipTheFitsViewsAndSpreadOverHeadings) {
