@@ -183,6 +183,8 @@ const RegisterCommand kCalibrate{
        sub.add_option("--out", a->out, "calibration file to write (JSON)")->required();
        sub.add_option("--views", p.views, "views to match, spread over the run")
            ->capture_default_str();
+       sub.add_flag("--spread-views", p.spread_headings,
+                    "spread the fit's views over the stops' headings too, not only the run");
        sub.add_option("--features", p.features_per_view, "most distinctive matches per view")
            ->capture_default_str();
        sub.add_option("--rounds", p.rounds, "match and refine this many times")

@@ -6,7 +6,8 @@
 
 namespace evg::mapper::detail {
 
-std::vector<std::size_t> pick_views(const io::Dataset& dataset, int count, bool need_plain) {
+std::vector<std::size_t> pick_views(const io::Dataset& dataset, int count, bool need_plain,
+                                    bool stagger) {
   std::vector<std::size_t> ground;
   for (std::size_t i = 0; i < dataset.views.size(); ++i) {
     const io::ViewRecord& v = dataset.views[i];
@@ -20,7 +21,10 @@ std::vector<std::size_t> pick_views(const io::Dataset& dataset, int count, bool 
                                 : "no ground view with textured images to calibrate from");
   std::vector<std::size_t> out;
   const std::size_t n = std::min<std::size_t>(ground.size(), std::size_t(std::max(count, 0)));
-  for (std::size_t k = 0; k < n; ++k) out.push_back(ground[(2 * k + 1) * ground.size() / (2 * n)]);
+  const std::size_t share = n > 0 ? ground.size() / n : 1;
+  for (std::size_t k = 0; k < n; ++k)
+    out.push_back(stagger ? ground[k * ground.size() / n + k % share]
+                          : ground[(2 * k + 1) * ground.size() / (2 * n)]);
   return out;
 }
 

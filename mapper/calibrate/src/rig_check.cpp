@@ -160,7 +160,7 @@ RigChoice decide_rig(const Rig& reported, const Rig& fitted, const std::vector<C
 
 std::vector<std::size_t> self_calibration_views(const io::Dataset& dataset,
                                                 const SelfCalibrationParams& params) {
-  return detail::pick_views(dataset, params.views, false);
+  return detail::pick_views(dataset, params.views, false, params.spread_headings);
 }
 
 RigChoice choose_rig(const io::Dataset& dataset, const SelfCalibration& fit,

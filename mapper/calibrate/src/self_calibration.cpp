@@ -60,7 +60,7 @@ void SelfCalibrationParams::validate(const std::string& where) const {
 SelfCalibration self_calibrate(const io::Dataset& dataset, const SelfCalibrationParams& params,
                                const ProgressFn& progress) {
   params.validate();
-  const auto views = detail::pick_views(dataset, params.views, false);
+  const auto views = detail::pick_views(dataset, params.views, false, params.spread_headings);
   SelfCalibration out;
   out.views = int(views.size());
   out.view_indices = views;

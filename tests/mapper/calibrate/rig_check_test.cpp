@@ -156,18 +156,41 @@ TEST(DecideRig, RefusesARigTheMatchesLikeButTheFloorDoesNot) {
   EXPECT_EQ(c.reason.find("the fitted rig puts fewer ranges at the floor height"), 0u) << c.reason;
 }
 
-TEST(CheckViews, SkipTheFitsViewsAndSpreadOverHeadings) {
+/// 24 stops of 4 headings (the suite's full-size worlds), then 2 overhead views.
+io::Dataset four_headings() {
   io::Dataset d;
   for (int i = 0; i < 98; ++i) {
     io::ViewRecord v;
     v.kind = i < 96 ? io::ViewKind::kGround : io::ViewKind::kOverhead;
-    v.stop = i < 96 ? i / 4 : -1;  // 24 stops of 4 headings, then 2 overhead views
+    v.stop = i < 96 ? i / 4 : -1;
     if (i < 96) v.textured = {"a.png", "b.png", "c.png"};
     d.views.push_back(v);
   }
+  return d;
+}
+
+TEST(SelfCalibrationViews, TheDefaultSeesTwoHeadingsSpreadSeesAll) {
+  const io::Dataset d = four_headings();
+  SelfCalibrationParams params;
+  std::set<std::size_t> headings;
+  for (std::size_t v : self_calibration_views(d, params)) headings.insert(v % 4);
+  EXPECT_EQ(headings, (std::set<std::size_t>{1, 3}));  // side on, what failed in corridors
+  params.spread_headings = true;
+  const auto spread = self_calibration_views(d, params);
+  ASSERT_EQ(spread.size(), 16u);
+  headings.clear();
+  for (std::size_t k = 0; k < spread.size(); ++k) {
+    headings.insert(spread[k] % 4);
+    if (k > 0) EXPECT_GT(spread[k], spread[k - 1]);
+  }
+  EXPECT_EQ(headings.size(), 4u);
+  EXPECT_GE(spread.back(), 90u);  // to the end of the run
+}
+
+TEST(CheckViews, SkipTheFitsViewsAndSpreadOverHeadings) {
+  const io::Dataset d = four_headings();
   // The fit's 16 views of 96 (self-calibration's pick) are all at headings 1 and 3.
-  std::vector<std::size_t> used;
-  for (std::size_t k = 0; k < 16; ++k) used.push_back((2 * k + 1) * 96 / 32);
+  const std::vector<std::size_t> used = self_calibration_views(d, SelfCalibrationParams{});
   const auto views = check_views(d, used, 8);
   ASSERT_EQ(views.size(), 8u);
   std::set<std::size_t> headings;

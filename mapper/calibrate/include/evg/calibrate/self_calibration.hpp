@@ -40,7 +40,11 @@ struct RigCorrespondence {
 };
 
 struct SelfCalibrationParams {
-  int views = 16;                  ///< views used, spread evenly over the run
+  int views = 16;  ///< views used, spread evenly over the run
+  /// Spread them over the headings of the stops too (docs/calibration.md, "The guard": the
+  /// default's views are all side on where a stop has 4 headings). Off by default until the
+  /// suite is rerun with it.
+  bool spread_headings = false;
   int features_per_view = 1500;    ///< most distinctive matches kept per view
   int rounds = 3;                  ///< match -> refine -> match again with the refined rig
   int search_radius_px = 3;        ///< 2-D search around the best range's projection [px]
