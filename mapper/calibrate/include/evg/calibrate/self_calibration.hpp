@@ -40,7 +40,11 @@ struct RigCorrespondence {
 };
 
 struct SelfCalibrationParams {
-  int views = 16;                  ///< views used, spread evenly over the run
+  int views = 16;  ///< views used, spread evenly over the run
+  /// Spread them over the headings of the stops too (docs/calibration.md, "The guard": the
+  /// default's views are all side on where a stop has 4 headings). Off by default until the
+  /// suite is rerun with it.
+  bool spread_headings = false;
   int features_per_view = 1500;    ///< most distinctive matches kept per view
   int rounds = 3;                  ///< match -> refine -> match again with the refined rig
   int search_radius_px = 3;        ///< 2-D search around the best range's projection [px]
@@ -71,6 +75,7 @@ struct RigRefinement {
   double rms_after_px = 0.0;                  ///< after refinement [px]
   int observations = 0;                       ///< correspondences used
   int inliers = 0;                            ///< of which end within 3 huber widths
+  int floor_points = 0;                       ///< correspondences of known height
 };
 
 /// Refines every camera of `rig` so the correspondences agree. Correspondences alone leave a
@@ -91,7 +96,8 @@ struct RigRefinement {
 struct SelfCalibration {
   RigRefinement refinement;  ///< of the last round, relative to the reported rig
   int views = 0;
-  std::vector<double> rms_per_round_px;  ///< robust RMS, reported rig, then after each round
+  std::vector<std::size_t> view_indices;  ///< the data set views the fit used
+  std::vector<double> rms_per_round_px;   ///< robust RMS, reported rig, then after each round
 };
 
 /// Matches `params.views` views of the data set, refines its reported rig, and repeats.
