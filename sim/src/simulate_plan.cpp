@@ -67,7 +67,7 @@ RunPlan make_plan(const Scene& scene, const SimulateOptions& options) {
   for (std::size_t i = 0; i < plan.views.size(); ++i) {
     const PlannedView& v = plan.views[i];
     io::ViewRecord record{v.id, v.kind, v.stop, v.heading_rad, reported[i], {}, {}};
-    io::TruthView truth{v.id, v.T_world_rig, {}, {}};
+    io::TruthView truth{v.id, v.T_world_rig, {}, {}, {}};
     add_paths(d.rig, v, record, truth);
     d.views.push_back(std::move(record));
     t.views.push_back(std::move(truth));
