@@ -14,31 +14,16 @@
 #include "evg/io/dataset.hpp"
 #include "evg/test/cli_run.hpp"
 #include "evg/test/temp_dir.hpp"
+#include "quick_hallway_cli.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
 using evg::test::CliRun;
 
-CliRun evgrid(const std::string& args, const evg::test::TempDir& tmp) {
-  return evg::test::run_cli(EVG_EVGRID, args, tmp);
-}
+using evg::test::evgrid;
 
-class CalibrateCli : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    tmp_ = new evg::test::TempDir;
-    const CliRun r =
-        evgrid("simulate " + std::string(EVG_SOURCE_DIR) + "/scenes/hallway.scene --out " +
-                   dataset() + " --quick --no-pictures",
-               *tmp_);
-    ASSERT_EQ(r.status, 0) << r.output;
-  }
-  static void TearDownTestSuite() { delete tmp_; }
-  static std::string dataset() { return tmp_->file("ds"); }
-  static evg::test::TempDir* tmp_;
-};
-evg::test::TempDir* CalibrateCli::tmp_ = nullptr;
+class CalibrateCli : public evg::test::QuickHallwayCli {};
 
 TEST_F(CalibrateCli, RefinesTheRigAndStereoAndMapUseIt) {
   const std::string cal = tmp_->file("calibration.json");
