@@ -13,28 +13,15 @@
 #include "evg/core/error.hpp"
 #include "evg/stereo/stereo.hpp"
 #include "evg/testing/stereo_synthetic.hpp"
+#include "test_rigs.hpp"
 
 namespace evg::mapper {
 namespace {
 
 constexpr double kFloorZ = -0.5;  // the rig 0.5 m above the floor, as the robot's
 
-Rig small_rig() {
-  EquilateralRigParams p;
-  p.width = 320;
-  p.height = 240;
-  return make_equilateral_rig(p);
-}
-
-/// Each camera off by a rotation, a focal and a k1 error of about `px` pixels at the corner.
-Rig miscalibrated(const Rig& truth, double px) {
-  const CameraCorrection e[3] = {{Vec3(0.8, 0.0, -0.5) * px, 0.6 * px, -0.7 * px},
-                                 {Vec3(-0.4, 0.9, 0.6) * px, -0.8 * px, 0.5 * px},
-                                 {Vec3(0.3, -0.9, 0.2) * px, 0.2 * px, 0.9 * px}};
-  Rig r = truth;
-  for (int c = 0; c < 3; ++c) r.cameras[c] = apply_correction(truth.cameras[c], e[c]);
-  return r;
-}
+using test::miscalibrated;
+using test::small_rig;
 
 /// Every camera turned toward the rig's centre by `px` pixels: an offset in inverse depth that
 /// keeps every trinocular match consistent.
