@@ -32,6 +32,13 @@ void serve_until_interrupted(const StaticSite& site, int port,
                              const std::function<void(int)>& on_listening) {
   httplib::Server server;
   if (!server.set_mount_point("/", site.root)) throw IoError(site.root, "cannot serve this folder");
+  // httplib compresses every compressible response anew, brotli at quality 11 when the browser
+  // accepts it: 1.5 s for the 580 kB page script on every load. Over 127.0.0.1 compression buys
+  // nothing, so the script goes out as a JavaScript type outside httplib's compressible list.
+  server.set_file_extension_and_mimetype_mapping("js", "application/x-javascript");
+  // Headers and body are separate writes: without this a kept-alive connection's next response
+  // waits out the delayed ACK (40 ms).
+  server.set_tcp_nodelay(true);
   // Only the listed files, looked up by exact name: no path from a request reaches the disk.
   const std::set<std::string> extras(site.extras.begin(), site.extras.end());
   server.Get(R"(/dataset/(.+))", [&](const httplib::Request& req, httplib::Response& res) {

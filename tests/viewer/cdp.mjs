@@ -14,6 +14,9 @@ export class Browser {
       '--no-default-browser-check', '--disable-extensions', '--mute-audio',
       // WebGL without a GPU: Chromium's software renderer.
       '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist',
+      // A headless page counts as hidden now and then; hidden pages get no animation frames.
+      '--disable-renderer-backgrounding', '--disable-background-timer-throttling',
+      '--disable-backgrounding-occluded-windows',
       `--window-size=${width},${height}`, `--user-data-dir=${profile}`, ...extra, 'about:blank',
     ];
     const child = spawn(executable, args, { stdio: ['ignore', 'ignore', 'pipe', 'pipe', 'pipe'] });

@@ -91,6 +91,13 @@ async function check(browser) {
   mkdirSync(shots, { recursive: true });
   const shoot = async (name) => writeFileSync(join(shots, name), await browser.screenshot());
   const want = expectedCells(run);
+  // The page script goes out as it is: httplib would brotli-compress it on every request
+  // (1.5 s for the bundle, most of a load).
+  const script = await fetch(new URL('viewer.js', url), { headers: { 'Accept-Encoding': 'br, gzip' } });
+  await script.arrayBuffer();
+  expect(script.ok && !script.headers.get('content-encoding'),
+         `the page script is served uncompressed (${script.headers.get('content-type')}, ` +
+         `encoding ${script.headers.get('content-encoding') ?? 'none'})`);
   await load(browser);
   expect(true, `the page says it is ready after ${Math.round(await browser.evaluate('evgViewer.loadMs'))} ms`);
 
@@ -138,6 +145,31 @@ async function check(browser) {
   const coarse = await browser.evaluate('evgViewer.drawnPoints()');
   expect(coarse.points > 0 && coarse.points <= drawn.points,
          `levels of detail draw ${coarse.points} points for the ${drawn.points} cells (per level ${coarse.levels})`);
+  // A point budget (what the page sets while the view moves) bounds the points drawn; with
+  // the smallest the coarsest level still draws something.
+  const budgeted = await browser.evaluate(`(() => {
+    const { cells, camera } = evgViewer.internals;
+    const saved = cells.pointBudget;
+    const out = [];
+    for (const budget of [Math.floor(${coarse.points} / 3), 1]) {
+      cells.pointBudget = budget;
+      cells.update(camera);
+      out.push({ budget, points: cells.drawnPoints().points, levels: cells.drawnPoints().levels });
+    }
+    cells.pointBudget = saved;
+    return out;
+  })()`);
+  expect(budgeted[0].points > 0 && budgeted[0].points <= budgeted[0].budget,
+         `a budget of ${budgeted[0].budget} points draws ${budgeted[0].points} (per level ${budgeted[0].levels})`);
+  expect(budgeted[1].points > 0 && budgeted[1].points < budgeted[0].points,
+         `a budget of 1 point draws the coarsest level: ${budgeted[1].points} points (per level ${budgeted[1].levels})`);
+  // Frame-rate runs one after another end (a walk's first frame can carry a timestamp from
+  // before its start: it once looked up a stop before the first and never finished).
+  for (const how of ['orbit', 'walk', 'orbit', 'walk']) {
+    const limit = new Promise((resolve) => setTimeout(() => resolve({ timedOut: true }), 30000));
+    const fps = await Promise.race([browser.evaluate(`evgViewer.measureFps(0.3, '${how}')`), limit]);
+    expect(!fps.timedOut && fps.frames > 0, `the ${how} measurement ends (${fps.frames} frames)`);
+  }
 
   const stops = await browser.evaluate('evgViewer.stops');
   expect(stops === want.stops && stops > 0, `the page marks the run's ${want.stops} stops (page: ${stops})`);
@@ -191,18 +223,21 @@ async function measure(browser) {
       return e ? gl.getParameter(e.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER); })()`),
   };
   // Each run prints as it ends (a slow machine shows what it has).
-  const run = async (name, setup, how) => {
+  const run = async (name, setup, how, points = null) => {
     if (setup) await browser.evaluate(setup);
     // A frame that never ends (the software GL starved of CPU) is reported, not waited for.
     const limit = new Promise((resolve) => setTimeout(() => resolve({ timedOut: true }),
                                                       seconds * 1000 + 60000));
     result[name] = await Promise.race(
-      [browser.evaluate(`evgViewer.measureFps(${seconds}, '${how}')`), limit]);
+      [browser.evaluate(`evgViewer.measureFps(${seconds}, '${how}', ${points})`), limit]);
     if (result[name].timedOut) throw new Error(`${name}: no frame for a minute`);
     console.error(`${name}: ${JSON.stringify(result[name])}`);
   };
+  // The page's own adaptive point budget, then the fixed 60,000 points it had before.
   await run('orbit', null, 'orbit');
   await run('walk', null, 'walk');
+  await run('fixedOrbit', null, 'orbit', 60000);
+  await run('fixedWalk', null, 'walk', 60000);
   await run('truthOrbit', "evgViewer.setMode('truth')", 'orbit');
   result.truthCells = await browser.evaluate('evgViewer.drawnCells()');
   await run('truthWalk', null, 'walk');

@@ -23,6 +23,7 @@ add_custom_command(OUTPUT ${installed}
   COMMENT "npm ci: three.js and esbuild for the viewer page"
   VERBATIM)
 set(page_sources index.html viewer.css build.mjs src/main.js src/cells.js src/controls.js
+    src/frame_budget.js
     src/stops.js src/ui.js)
 set(page ${EVG_VIEWER_WEB_DIR}/index.html ${EVG_VIEWER_WEB_DIR}/viewer.js
     ${EVG_VIEWER_WEB_DIR}/viewer.css)

@@ -2,20 +2,21 @@
 // read as surfaces), coloured by the grid's projected colour, by height, or by truth verdict.
 //
 // Speed on 500,000+ cells: a software WebGL (headless Chromium's SwiftShader) pays about a
-// microsecond per point, so the cells are split into chunks of 32^3 cells, each with three
-// levels of detail (cells, 2^3 and 4^3 blocks); every frame draws only the chunks in view, each
+// microsecond per point and about as much as a few hundred points a draw call, so the cells
+// are split into chunks of 64^3 cells, each with five levels of detail (cells, 2^3 ... 16^3
+// blocks); every frame draws only the chunks in view, each
 // at the coarsest level whose blocks still cover about DETAIL_PX pixels, coarser still when a
-// frame would exceed POINT_BUDGET points. The height cut
+// frame would exceed the point budget (frame_budget.js sets it). The height cut
 // happens in the vertex shader, so the switch and the slider re-upload nothing.
 import * as THREE from 'three';
 
 const FLAG_OCCUPIED = 0x80;
 const FLAG_COLOURED = 0x40;
 const VERDICT_MASK = 0x07;
-const CHUNK = 32;       // cells per chunk edge
-const LEVELS = 3;       // blocks of 1, 2, 4 cells per edge
+const CHUNK = 64;       // cells per chunk edge
+const LEVELS = 5;       // blocks of 1, 2, 4, 8, 16 cells per edge
 const DETAIL_PX = 5.0;  // a level is fine enough while its blocks cover at most this many pixels
-const POINT_BUDGET = 60000;  // points a frame, above which the levels coarsen
+const POINT_BUDGET = 60000;  // points a frame, above which the levels coarsen (the default)
 
 const vertexShader = /* glsl */ `
 attribute vec4 rgbFlags;  // 0..255 each: colour, then the flag byte
@@ -211,7 +212,8 @@ export class Cells {
     }
     this.cut = { min: -Infinity, max: Infinity };
     this.detail = 'auto';
-    this.drawn = { points: 0, chunks: 0, levels: [0, 0, 0] };
+    this.pointBudget = POINT_BUDGET;
+    this.drawn = { points: 0, chunks: 0, levels: new Array(LEVELS).fill(0) };
     this.frustum = new THREE.Frustum();
     this.setMode('colour');
   }
@@ -234,8 +236,9 @@ export class Cells {
   }
 
   // Chooses what to draw from this camera: chunks in view, each at the coarsest level whose
-  // blocks still cover at most DETAIL_PX pixels; when that comes to more than POINT_BUDGET
-  // points, the pixel bound grows until it fits (or the coarsest level is reached).
+  // blocks still cover at most DETAIL_PX pixels; when that comes to more than the point
+  // budget (this.pointBudget), the pixel bound grows until it fits (or the coarsest level is
+  // reached).
   update(camera) {
     camera.updateMatrixWorld();
     this.frustum.setFromProjectionMatrix(
@@ -248,29 +251,38 @@ export class Cells {
       if (!this.frustum.intersectsSphere(chunk.sphere)) continue;
       const distance = Math.max(
         camera.position.distanceTo(chunk.sphere.center) - chunk.sphere.radius, 1e-3);
-      inView.push({ chunk, cellPx: (s * scale) / distance });
+      inView.push({ chunk, distance, cellPx: (s * scale) / distance });
     }
-    const levelFor = (cellPx, boundPx) => {
-      let level = 0;
+    // Nearest chunks first: their points hide much of what lies behind, and a software
+    // renderer's early depth test then skips those fragments' shading.
+    inView.sort((a, b) => a.distance - b.distance);
+    // minLevel: the finest level any chunk may take, raised when the pixel bound alone cannot
+    // meet the budget (the chunk around the camera is always near, however coarse the bound).
+    const levelFor = (cellPx, boundPx, minLevel) => {
+      let level = minLevel;
       while (level + 1 < LEVELS && cellPx * (1 << (level + 1)) <= boundPx) ++level;
       return level;
     };
-    const pointsAt = (boundPx) => inView.reduce((sum, { chunk, cellPx }) =>
-      sum + chunk.ranges[levelFor(cellPx, boundPx)][this.mode][1], 0);
-    let boundPx = DETAIL_PX;
+    const pointsAt = (boundPx, minLevel) => inView.reduce((sum, { chunk, cellPx }) =>
+      sum + chunk.ranges[levelFor(cellPx, boundPx, minLevel)][this.mode][1], 0);
+    let boundPx = DETAIL_PX, minLevel = 0;
     if (this.detail === 'full') boundPx = 0;
-    else
-      for (let tries = 0; tries < 8 && pointsAt(boundPx) > POINT_BUDGET; ++tries) boundPx *= 1.5;
-    const drawn = { points: 0, chunks: inView.length, levels: [0, 0, 0] };
-    for (const { chunk, cellPx } of inView) {
-      const level = levelFor(cellPx, boundPx);
+    else {
+      for (let tries = 0; tries < 12 && pointsAt(boundPx, 0) > this.pointBudget; ++tries)
+        boundPx *= 1.5;
+      while (minLevel + 1 < LEVELS && pointsAt(boundPx, minLevel) > this.pointBudget) ++minLevel;
+    }
+    const drawn = { points: 0, chunks: inView.length, levels: new Array(LEVELS).fill(0) };
+    inView.forEach(({ chunk, cellPx }, order) => {
+      const level = levelFor(cellPx, boundPx, minLevel);
       const object = chunk.objects[level];
+      object.renderOrder = order;
       const [start, count] = chunk.ranges[level][this.mode];
       object.visible = true;
       object.geometry.setDrawRange(start, count);
       drawn.points += count;
       drawn.levels[level] += count;
-    }
+    });
     this.drawn = drawn;
   }
 

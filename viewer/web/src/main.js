@@ -4,10 +4,12 @@
 import * as THREE from 'three';
 import { Cells } from './cells.js';
 import { Navigation } from './controls.js';
+import { FrameBudget, TARGET_FPS } from './frame_budget.js';
 import { Stops } from './stops.js';
 import { $, drawKey, hideStop, markBand, setupBands, showScores, showStop } from './ui.js';
 
 const api = { ready: false, error: null };
+const REFINE_AFTER_MS = 250;  // a view at rest this long is drawn again at the still budget
 window.evgViewer = api;
 
 async function fetchOk(url, kind) {
@@ -160,21 +162,35 @@ async function start() {
   };
   $('stop-close').addEventListener('click', () => selectStop(-1));
 
-  // Drawing: on demand, and every frame while walking keys are held.
+  // Drawing: on demand, and every frame while the view moves (a drag, walking keys held) at
+  // the point budget that holds the frame rate; a still frame refines it once the view rests.
+  const budget = new FrameBudget(cells);
   let last = performance.now();
+  let lastMove = -Infinity, refined = true;
   const draw = () => {
     if (cells) cells.update(camera);
     renderer.render(world, camera);
     dirty = false;
   };
+  const drawStill = () => { budget.stillFrame(); draw(); };
   const loop = (now) => {
     const dt = Math.min((now - last) / 1000, 0.1);
     last = now;
     if (nav.update(dt)) dirty = true;
-    if (dirty && !api.measuring) draw();
+    if (!api.measuring) {
+      if (dirty) {
+        budget.moveFrame(now);
+        draw();
+        lastMove = now;
+        refined = false;
+      } else if (!refined && now - lastMove > REFINE_AFTER_MS) {
+        drawStill();
+        refined = true;
+      }
+    }
     requestAnimationFrame(loop);
   };
-  draw();
+  drawStill();
   renderer.getContext().finish();
   const tReady = performance.now();
   requestAnimationFrame(loop);
@@ -210,7 +226,7 @@ async function start() {
     },
     // The canvas as RGBA bytes (base64), drawn afresh.
     pixels: () => {
-      draw();
+      drawStill();
       const gl = renderer.getContext();
       const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
       const buffer = new Uint8Array(w * h * 4);
@@ -224,8 +240,11 @@ async function start() {
     // the map from above, 'walk' goes along the rig's path at eye height. The browser holds
     // back animation frames while its GPU side is busy, so frames per second include the
     // drawing; meanScriptMs is the page's own work per frame (choosing chunks, issuing draws).
-    measureFps: (seconds = 5, how = 'orbit') => new Promise((resolve) => {
+    // fixedBudget: a fixed point budget, or null for the adaptive one the page moves with.
+    measureFps: (seconds = 5, how = 'orbit', fixedBudget = null) => new Promise((resolve) => {
       api.measuring = true;
+      const measureBudget = new FrameBudget(cells);
+      measureBudget.fix(fixedBudget);
       const gl = renderer.getContext();
       const pixel = new Uint8Array(4);
       const path = scene.stops.map((st) => new THREE.Vector3(st.position[0], st.position[1],
@@ -234,7 +253,8 @@ async function start() {
       const start = performance.now();
       let frames = 0, busy = 0, points = 0;
       const place = (now) => {
-        const t = (now - start) / 1000;
+        // An animation frame's timestamp is when its frame began, which can precede `start`.
+        const t = Math.max(0, (now - start) / 1000);
         if (!walking) {
           const angle = t * 0.6, r = 0.6 * homeDistance;
           camera.position.set(centre.x + r * Math.cos(angle), centre.y + r * Math.sin(angle),
@@ -250,6 +270,7 @@ async function start() {
       };
       const step = (now) => {
         place(now);
+        measureBudget.moveFrame(now);
         const t = performance.now();
         if (cells) cells.update(camera);
         renderer.render(world, camera);
@@ -261,7 +282,8 @@ async function start() {
         const end = performance.now();
         api.measuring = false;
         homeView();
-        resolve({ how: walking ? 'walk' : 'orbit', frames, seconds: (end - start) / 1000,
+        resolve({ how: walking ? 'walk' : 'orbit', budget: fixedBudget ?? `adaptive, ${TARGET_FPS} fps`,
+                  frames, seconds: (end - start) / 1000,
                   fps: frames / ((end - start) / 1000), meanScriptMs: busy / frames,
                   meanPoints: Math.round(points / frames) });
       };
