@@ -166,7 +166,8 @@ async function check(browser) {
   // Frame-rate runs one after another end (a walk's first frame can carry a timestamp from
   // before its start: it once looked up a stop before the first and never finished).
   for (const how of ['orbit', 'walk', 'orbit', 'walk']) {
-    const limit = new Promise((resolve) => setTimeout(() => resolve({ timedOut: true }), 30000));
+    // unref: a pending limit must not keep node alive once the checks are done.
+    const limit = new Promise((resolve) => setTimeout(() => resolve({ timedOut: true }), 30000).unref());
     const fps = await Promise.race([browser.evaluate(`evgViewer.measureFps(0.3, '${how}')`), limit]);
     expect(!fps.timedOut && fps.frames > 0, `the ${how} measurement ends (${fps.frames} frames)`);
   }
@@ -227,7 +228,7 @@ async function measure(browser) {
     if (setup) await browser.evaluate(setup);
     // A frame that never ends (the software GL starved of CPU) is reported, not waited for.
     const limit = new Promise((resolve) => setTimeout(() => resolve({ timedOut: true }),
-                                                      seconds * 1000 + 60000));
+                                                      seconds * 1000 + 60000).unref());
     result[name] = await Promise.race(
       [browser.evaluate(`evgViewer.measureFps(${seconds}, '${how}', ${points})`), limit]);
     if (result[name].timedOut) throw new Error(`${name}: no frame for a minute`);
