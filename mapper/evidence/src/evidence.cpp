@@ -274,8 +274,15 @@ void rasterise_cone_reference(const EvidenceRay& ray, const SensorModel& m, cons
 }
 
 // Also built for x86-64-v2 (SSE4.1 rounding for the floor/ceil of every row and cell range; no
-// FMA, so both builds give the same values bit for bit), chosen at load time.
-__attribute__((target_clones("arch=x86-64-v2", "default"))) void rasterise_cone(
+// FMA, so both builds give the same values bit for bit), chosen at load time. Not under
+// ThreadSanitizer: it instruments the clones' resolver, which the loader runs before TSan's
+// runtime has started (the test binaries crashed before main).
+#if defined(__SANITIZE_THREAD__)
+#define EVG_ALSO_FOR_X86_64_V2
+#else
+#define EVG_ALSO_FOR_X86_64_V2 __attribute__((target_clones("arch=x86-64-v2", "default")))
+#endif
+EVG_ALSO_FOR_X86_64_V2 void rasterise_cone(
     const EvidenceRay& ray, const SensorModel& m, const GridSpec& spec,
     std::vector<CellEvidence>& out) {
   if (ray.empty()) return;
