@@ -97,7 +97,8 @@ TEST(Baseline, BecomingUndefinedIsWorse) {
   const GridScore unknown =
       score_classes(classify(DenseGrid<float>(truth.spec(), 0.0f), {}), truth, 0.0, {});
   const auto c = compare_to_baseline(unknown, stored(tmp, wall_score(0)), {});
-  const MetricComparison* p = find(c.with(Change::kWorse), "all", "occupied_precision");
+  const auto worse = c.with(Change::kWorse);  // kept: p points into it
+  const MetricComparison* p = find(worse, "all", "occupied_precision");
   ASSERT_NE(p, nullptr);
   EXPECT_EQ(p->note, "now undefined");
 }
