@@ -136,4 +136,11 @@ double synthetic_correct_fraction(const ViewRanges& ranges, const Rig& rig,
   return total ? double(correct) / total : 0.0;
 }
 
+Rig small_equilateral_rig() {
+  EquilateralRigParams p;
+  p.width = 320;
+  p.height = 240;
+  return make_equilateral_rig(p);
+}
+
 }  // namespace evg::mapper

@@ -89,10 +89,7 @@ void apply_response(ImageU8& image, const Vec3& gamma) {
 }
 
 TEST(ColourCalibration, RenderedCorridorWithKnownGammasIsRecovered) {
-  EquilateralRigParams rp;
-  rp.width = 320;
-  rp.height = 240;
-  const Rig rig = make_equilateral_rig(rp);
+  const Rig rig = small_equilateral_rig();
   const std::vector<Vec3> gammas = {{0.9, 1.15, 1.0}, {1.2, 0.8, 1.05}, {0.85, 1.0, 1.3}};
   // The textured shot (projector-like mottle) ranges the points; the plain shot of the same
   // planes has smooth colour that varies over metres, with a hard edge where planes meet.

@@ -21,7 +21,6 @@ namespace {
 constexpr double kFloorZ = -0.5;  // the rig 0.5 m above the floor, as the robot's
 
 using test::miscalibrated;
-using test::small_rig;
 
 /// Every camera turned toward the rig's centre by `px` pixels: an offset in inverse depth that
 /// keeps every trinocular match consistent.
@@ -61,7 +60,7 @@ SelfCalibrationParams fast_params() {
 }
 
 TEST(CorrectionSize, IsHowFarThePixelsMove) {
-  const Rig rig = small_rig();
+  const Rig rig = small_equilateral_rig();
   const RigCamera& cam = rig.cameras[0];
   EXPECT_LT(correction_size_px(cam, cam), 1e-9);
   // A k1 change of 2 px at the corner moves the corner by 2 px (to first order).
@@ -78,7 +77,7 @@ TEST(CorrectionSize, IsHowFarThePixelsMove) {
 }
 
 TEST(DecideRig, RefusesAFitBeyondTheTolerance) {
-  const Rig reported = small_rig();
+  const Rig reported = small_equilateral_rig();
   Rig fitted = reported;
   CameraCorrection big;
   big.k1_px = -5.0;
@@ -112,7 +111,7 @@ Rig reported_rig(const Rig& truth) {
 }
 
 TEST(DecideRig, KeepsAFitThatMendsARealError) {
-  const Rig truth = small_rig();
+  const Rig truth = small_equilateral_rig();
   const Rig reported = reported_rig(truth);
   // A fit that found the truth, checked on glimpses of a corridor.
   const RigChoice c = decide_rig(reported, truth, corridor_shots(truth, {0.2, -0.25}, 0.2), kFloorZ,
@@ -127,7 +126,7 @@ TEST(DecideRig, KeepsAFitThatMendsARealError) {
 }
 
 TEST(DecideRig, RefusesARigTheMatchesLikeButTheFloorDoesNot) {
-  const Rig truth = small_rig();
+  const Rig truth = small_equilateral_rig();
   const Rig reported = reported_rig(truth);
   // Perfect but for a common convergence of 1.5 px: every match is as consistent as with the
   // truth, every range is biased.
@@ -202,7 +201,7 @@ TEST(RigCheckParams, RefusesBadValues) {
   p = {};
   p.floor_tolerance_m = 0;
   EXPECT_THROW(p.validate(), InputError);
-  EXPECT_THROW((void)decide_rig(small_rig(), Rig{}, {}, kFloorZ, fast_params(), {}), InputError);
+  EXPECT_THROW((void)decide_rig(small_equilateral_rig(), Rig{}, {}, kFloorZ, fast_params(), {}), InputError);
 }
 
 }  // namespace

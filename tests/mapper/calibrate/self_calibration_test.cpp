@@ -17,7 +17,6 @@ namespace evg::mapper {
 namespace {
 
 using test::miscalibrated;
-using test::small_rig;
 
 /// Points in front of the rig (a floor 0.5 m below it and scattered points up to 5 m),
 /// observed exactly by `truth`, as the matcher would hand them over.
@@ -66,7 +65,7 @@ double max_projection_gap_px(const Rig& a, const Rig& b) {
 }
 
 TEST(RefineRig, FloorPointsRecoverEveryCameraButTheCommonYaw) {
-  const Rig truth = small_rig();
+  const Rig truth = small_equilateral_rig();
   const Rig reported = miscalibrated(truth, 2.0);
   ASSERT_GT(max_projection_gap_px(truth, reported), 2.0);
   SelfCalibrationParams params;
@@ -79,7 +78,7 @@ TEST(RefineRig, FloorPointsRecoverEveryCameraButTheCommonYaw) {
 }
 
 TEST(RefineRig, WithoutFloorTheResidualStillVanishes) {
-  const Rig truth = small_rig();
+  const Rig truth = small_equilateral_rig();
   const Rig reported = miscalibrated(truth, 2.0);
   SelfCalibrationParams params;
   params.iterations = 40;
@@ -96,7 +95,7 @@ TEST(RefineRig, WithoutFloorTheResidualStillVanishes) {
 }
 
 TEST(RefineRig, RefusesTooFewMatchesAndUnknownCameras) {
-  const Rig rig = small_rig();
+  const Rig rig = small_equilateral_rig();
   auto obs = exact_observations(rig, 10, false);
   EXPECT_THROW((void)refine_rig(rig, obs, SelfCalibrationParams{}), InputError);
   obs = exact_observations(rig, 50, false);
@@ -128,7 +127,7 @@ double correct_fraction(const std::vector<RangedFeature>& features, const Rig& r
 }
 
 TEST(SelfCalibration, CorridorMatchesBringTheRigBack) {
-  const Rig truth = small_rig();
+  const Rig truth = small_equilateral_rig();
   const Rig reported = miscalibrated(truth, 0.8);
   const double floor_z = -0.5;
   SyntheticScene scene = SyntheticScene::corridor(floor_z, 4.0, 1.0);

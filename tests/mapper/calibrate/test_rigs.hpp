@@ -1,17 +1,9 @@
 #pragma once
-// The calibration tests' small rig and its known miscalibration.
+// The calibration tests' known miscalibration of a rig (small_equilateral_rig, mostly).
 #include "evg/calibrate/self_calibration.hpp"
 #include "evg/core/rig.hpp"
 
 namespace evg::mapper::test {
-
-/// The equilateral rig at 320 x 240.
-inline Rig small_rig() {
-  EquilateralRigParams p;
-  p.width = 320;
-  p.height = 240;
-  return make_equilateral_rig(p);
-}
 
 /// Each camera off by a rotation, a focal and a k1 error of about `px` pixels at the corner,
 /// with no common yaw or focal change (which nothing here can observe).

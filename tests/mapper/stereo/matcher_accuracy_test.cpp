@@ -11,13 +11,6 @@
 namespace evg::mapper {
 namespace {
 
-Rig test_rig() {
-  EquilateralRigParams p;
-  p.width = 320;
-  p.height = 240;
-  return make_equilateral_rig(p);
-}
-
 double correct_fraction(const ViewRanges& ranges, const Rig& rig, const SyntheticShot& shot,
                         double tol_px = 1.0) {
   return synthetic_correct_fraction(ranges, rig, shot, Pose::Identity(), tol_px);
@@ -30,7 +23,7 @@ StereoParams quick_params() {
 }
 
 TEST(MatcherAccuracy, TrinocularWallIsRangedCorrectly) {
-  const Rig rig = test_rig();
+  const Rig rig = small_equilateral_rig();
   const auto shot = render_synthetic(SyntheticScene::wall(2.5), rig, Pose::Identity());
   const StereoRanger ranger(rig, quick_params());
   const ViewRanges r = ranger.range_images(shot.images, Pose::Identity(), "wall");
@@ -43,7 +36,7 @@ TEST(MatcherAccuracy, TrinocularWallIsRangedCorrectly) {
 }
 
 TEST(MatcherAccuracy, CorridorAllCamerasContribute) {
-  const Rig rig = test_rig();
+  const Rig rig = small_equilateral_rig();
   const auto shot =
       render_synthetic(SyntheticScene::corridor(-0.5, 4.0, 1.2), rig, Pose::Identity());
   const StereoRanger ranger(rig, quick_params());
@@ -55,7 +48,7 @@ TEST(MatcherAccuracy, CorridorAllCamerasContribute) {
 }
 
 TEST(MatcherAccuracy, BinocularPairWorks) {
-  const Rig rig = test_rig();
+  const Rig rig = small_equilateral_rig();
   const auto shot = render_synthetic(SyntheticScene::wall(2.0), rig, Pose::Identity());
   StereoParams p = quick_params();
   p.cameras = {0, 1};
@@ -67,7 +60,7 @@ TEST(MatcherAccuracy, BinocularPairWorks) {
 }
 
 TEST(MatcherAccuracy, MeanTermAbsorbsABrighterCamera) {
-  const Rig rig = test_rig();
+  const Rig rig = small_equilateral_rig();
   const std::vector<SyntheticCameraEffects> fx = {{0, {0, 0}}, {18, {0, 0}}, {-12, {0, 0}}};
   const auto shot = render_synthetic(SyntheticScene::wall(2.5, 0.03), rig, Pose::Identity(), fx);
   StereoParams with = quick_params(), without = quick_params();
@@ -85,7 +78,7 @@ TEST(MatcherAccuracy, MeanTermAbsorbsABrighterCamera) {
 }
 
 TEST(MatcherAccuracy, FineSearchRecoversAnUncalibratedShift) {
-  const Rig rig = test_rig();
+  const Rig rig = small_equilateral_rig();
   const std::vector<SyntheticCameraEffects> fx = {{0, {0, 0}}, {0, {0.0, 1.3}}, {0, {1.3, 0.0}}};
   const auto shot = render_synthetic(SyntheticScene::wall(2.5, 0.006), rig, Pose::Identity(), fx);
   StereoParams fine = quick_params(), none = quick_params();

@@ -15,13 +15,6 @@
 namespace evg::mapper {
 namespace {
 
-Rig test_rig() {
-  EquilateralRigParams p;
-  p.width = 320;
-  p.height = 240;
-  return make_equilateral_rig(p);
-}
-
 // Each camera's true error at a pixel [px].
 using ErrorField = std::function<Vec2(int slot, const Vec2& pixel)>;
 
@@ -61,9 +54,9 @@ std::vector<FineMatch> exact_view(const RubberSheet& sheet, const ErrorField& er
 }
 
 TEST(RubberSheet, ExactDisplacementsGiveTheShiftAcrossTheBaseline) {
-  const RubberSheet empty(test_rig(), {0, 1, 2}, RubberSheetParams{});
+  const RubberSheet empty(small_equilateral_rig(), {0, 1, 2}, RubberSheetParams{});
   EXPECT_EQ(empty.offset(1, Vec2(100, 100)), Vec2(0, 0));
-  RubberSheet sheet(test_rig(), {0, 1, 2}, RubberSheetParams{});
+  RubberSheet sheet(small_equilateral_rig(), {0, 1, 2}, RubberSheetParams{});
   // Camera 1 is off by 0.8 px across the 0-1 baseline: the gauge (reference fixed, the
   // range-scale mode at its smallest) leaves exactly that, and camera 2 at zero.
   const auto error = uniform({Vec2(0, 0), Vec2(0, 0.8), Vec2(0, 0)});
@@ -81,7 +74,7 @@ TEST(RubberSheet, ExactDisplacementsGiveTheShiftAcrossTheBaseline) {
 TEST(RubberSheet, FollowsAChangeWithItsMemory) {
   RubberSheetParams params;
   params.memory = 0.5;
-  RubberSheet sheet(test_rig(), {0, 1, 2}, params);
+  RubberSheet sheet(small_equilateral_rig(), {0, 1, 2}, params);
   const auto before = uniform({Vec2(0, 0), Vec2(0, 0.8), Vec2(0, 0)});
   const auto after = uniform({Vec2(0, 0), Vec2(0, -0.4), Vec2(0, 0)});
   for (int v = 0; v < 3; ++v) sheet.add_view(exact_view(sheet, before));
@@ -109,7 +102,7 @@ TEST(RubberSheet, HoldsTheDepthModeAtZero) {
     const double s = p.x() < 160 ? 0.0 : 0.02 * (p.x() - 160.0);
     return slot == 1 ? Vec2(-s, 0) : slot == 2 ? Vec2(-0.5 * s, 0.866 * s) : Vec2(0, 0);
   };
-  RubberSheet sheet(test_rig(), {0, 1, 2}, RubberSheetParams{});
+  RubberSheet sheet(small_equilateral_rig(), {0, 1, 2}, RubberSheetParams{});
   for (int v = 0; v < 4; ++v) sheet.add_view(exact_view(sheet, depth_error, 30.0));
   // (Without the hold, depth_mode_weight = 0, the largest cell's component is 0.024 px.)
   for (std::size_t c = 0; c < sheet.fields()[1].offset.size(); ++c)
@@ -138,12 +131,12 @@ TEST(RubberSheet, RejectsBadParameters) {
   p = {};
   p.ridge = 0;
   EXPECT_THROW(p.validate(), InputError);
-  EXPECT_THROW(RubberSheet(test_rig(), {0}, RubberSheetParams{}), InputError);
-  EXPECT_THROW(RubberSheet(test_rig(), {0, 5}, RubberSheetParams{}), InputError);
+  EXPECT_THROW(RubberSheet(small_equilateral_rig(), {0}, RubberSheetParams{}), InputError);
+  EXPECT_THROW(RubberSheet(small_equilateral_rig(), {0, 5}, RubberSheetParams{}), InputError);
   StereoParams two;
   two.cameras = {0, 1};
-  const StereoRanger ranger(test_rig(), two);
-  RubberSheet other(test_rig(), {0, 1, 2}, RubberSheetParams{});
+  const StereoRanger ranger(small_equilateral_rig(), two);
+  RubberSheet other(small_equilateral_rig(), {0, 1, 2}, RubberSheetParams{});
   EXPECT_THROW((void)ranger.range_images({}, Pose::Identity(), "v", other), ShapeError);
 }
 
@@ -166,7 +159,7 @@ struct RenderedRun {
 const RenderedRun& rendered_run() {
   static const RenderedRun run = [] {
     RenderedRun r;
-    const Rig rig = test_rig();
+    const Rig rig = small_equilateral_rig();
     const std::vector<SyntheticCameraEffects> fx = {{0, {0, 0}}, {0, {0, kShiftPx}}, {0, {0, 0}}};
     const SyntheticScene scene = SyntheticScene::corridor(-0.5, 4.5, 1.0);
     for (int k = 0; k < 8; ++k) {
@@ -186,7 +179,7 @@ StereoParams radius(int fine_radius_px) {
 }
 
 TEST(RubberSheet, RecoversAShiftTheCalibrationLeftOutAndRepairsTheRanges) {
-  const Rig rig = test_rig();
+  const Rig rig = small_equilateral_rig();
   const RenderedRun& run = rendered_run();
   const StereoRanger ranger(rig, radius(1));
   RubberSheet sheet = ranger.make_rubber_sheet(RubberSheetParams{});

@@ -54,4 +54,7 @@ struct SyntheticShot {
                                                 const Pose& T_world_rig = Pose::Identity(),
                                                 double tol_px = 1.0);
 
+/// The equilateral rig at 320 x 240: the tests' rig, small enough to range whole views fast.
+[[nodiscard]] Rig small_equilateral_rig();
+
 }  // namespace evg::mapper
