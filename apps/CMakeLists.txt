@@ -5,7 +5,8 @@ add_executable(evgrid
   evgrid/cmd_score.cpp evgrid/cmd_render.cpp evgrid/cmd_learn.cpp evgrid/cmd_export.cpp
   evgrid/cmd_export_training.cpp evgrid/cmd_batch.cpp evgrid/cmd_register.cpp
   evgrid/cmd_stress_registration.cpp evgrid/cmd_generate.cpp evgrid/cmd_view.cpp
-  evgrid/static_server.cpp evgrid/rubber_sheet_option.cpp)
+  evgrid/static_server.cpp evgrid/rubber_sheet_option.cpp evgrid/cmd_likelihood.cpp
+  evgrid/plot_script.cpp)
 target_link_libraries(evgrid PRIVATE evg::warnings evg::core evg::io evg::sim evg::stereo
                       evg::calibrate evg::evidence evg::map evg::colour evg::views evg::export
                       evg::learn evg::register evg::training evg::metrics evg::worldgen evg::batch
@@ -15,6 +16,8 @@ set_target_properties(evgrid PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINAR
 # stress-registration draws its plot with this script (python3 and matplotlib).
 set_source_files_properties(evgrid/cmd_stress_registration.cpp PROPERTIES COMPILE_DEFINITIONS
   EVG_PLOT_REGISTRATION="${PROJECT_SOURCE_DIR}/scripts/plot-registration")
+set_source_files_properties(evgrid/cmd_likelihood.cpp PROPERTIES COMPILE_DEFINITIONS
+  EVG_PLOT_LIKELIHOOD="${PROJECT_SOURCE_DIR}/scripts/plot-likelihood")
 # generate copies the clutter models from the repository's scene assets by default.
 set_source_files_properties(evgrid/cmd_generate.cpp PROPERTIES COMPILE_DEFINITIONS
   EVG_SCENE_ASSETS="${PROJECT_SOURCE_DIR}/scenes/assets")

@@ -6,8 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -23,6 +21,7 @@
 #include "evg/map/map_builder.hpp"
 #include "evg/register/register.hpp"
 #include "output_guard.hpp"
+#include "plot_script.hpp"
 #include "registration_report.hpp"
 #include "terminal.hpp"
 
@@ -232,31 +231,6 @@ void print_table(const nlohmann::json& rows) {
       "same: within 5 mm of the registration started at the truth\n");
 }
 
-struct PlotFailed {};
-
-void plot(const std::string& json, const std::string& png) {
-  const std::string script = EVG_PLOT_REGISTRATION;
-  if (!std::filesystem::exists(script)) {
-    std::printf("no plot: %s not found\n", script.c_str());
-    return;
-  }
-  // Debian's python3 (where python3-matplotlib installs) before whatever python3 is first.
-  const std::string python =
-      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  // The JSON is still staged (the command's outputs are published together at the end).
-  const io::OutputTransaction* outputs = io::OutputTransaction::current();
-  const std::string staged_json = outputs ? outputs->readable_path(json) : json;
-  try {
-    io::write_atomically(png, [&](const std::string& tmp) {
-      const std::string cmd = python + " '" + script + "' '" + staged_json + "' '" + tmp + "'";
-      if (std::system(cmd.c_str()) != 0) throw PlotFailed{};
-    });
-    std::printf("wrote %s\n", png.c_str());
-  } catch (const PlotFailed&) {
-    std::printf("no plot: %s failed (python3 with matplotlib needed)\n", script.c_str());
-  }
-}
-
 void run_stress(const StressArgs& a) {
   refuse_outputs_over_inputs(
       {{"--out", a.out}},
@@ -449,7 +423,7 @@ void run_stress(const StressArgs& a) {
               all.size(), 1e3 * percentile(secs, 0.5), 1e3 * percentile(secs, 0.9), params.samples,
               stereo_s);
   std::printf("wrote %s\n", json_path.c_str());
-  plot(json_path, a.out + "/registration.png");
+  plot_with_script(EVG_PLOT_REGISTRATION, json_path, a.out + "/registration.png");
 }
 
 const RegisterCommand kStress{

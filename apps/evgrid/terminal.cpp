@@ -21,9 +21,15 @@ double peak_memory_mib() {
 }
 
 ProgressFn progress_printer() {
+  // A stage's clock starts at its first report, so its rate counts the items after that one
+  // (the first report's own items took an unknown time).
+  struct Start {
+    std::chrono::steady_clock::time_point at;
+    std::size_t done = 0;
+  };
   struct State {
     std::mutex mutex;
-    std::map<std::string, std::chrono::steady_clock::time_point> started;
+    std::map<std::string, Start> started;
     std::chrono::steady_clock::time_point last_draw{};
   };
   auto state = std::make_shared<State>();
@@ -31,17 +37,20 @@ ProgressFn progress_printer() {
   return [state, tty](const std::string& stage, std::size_t done, std::size_t total) {
     std::lock_guard<std::mutex> lock(state->mutex);
     const auto now = std::chrono::steady_clock::now();
-    auto it = state->started.try_emplace(stage, now).first;
+    const Start& start = state->started.try_emplace(stage, Start{now, done}).first->second;
     const bool finished = done >= total;
     const double since_draw = std::chrono::duration<double>(now - state->last_draw).count();
     if (!finished && since_draw < (tty ? 0.2 : 5.0)) return;
     state->last_draw = now;
-    const double elapsed = seconds_since(it->second);
-    const double rate = elapsed > 0 ? done / elapsed : 0.0;
-    const double eta = rate > 0 ? (total - done) / rate : 0.0;
-    std::fprintf(stderr, "%s%-12s %zu/%zu  %.1f/s  elapsed %.1fs  left %.1fs%s", tty ? "\r" : "",
-                 stage.c_str(), done, total, rate, elapsed, eta,
-                 finished || !tty ? "\n" : "\033[K");
+    const double elapsed = seconds_since(start.at);
+    char rate[64] = "-/s  left -";
+    if (elapsed > 0.05 && done > start.done) {
+      const double per_second = double(done - start.done) / elapsed;
+      std::snprintf(rate, sizeof rate, "%.1f/s  left %.1fs", per_second,
+                    double(total - std::min(done, total)) / per_second);
+    }
+    std::fprintf(stderr, "%s%-12s %zu/%zu  %s  elapsed %.1fs%s", tty ? "\r" : "", stage.c_str(),
+                 done, total, rate, elapsed, finished || !tty ? "\n" : "\033[K");
     std::fflush(stderr);
   };
 }

@@ -6,6 +6,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/io/image_io.hpp"
+#include "ranges_dataset.hpp"
 
 namespace evg::metrics {
 namespace {
@@ -98,6 +99,20 @@ ViewTruth read_view_truth(const io::Dataset& ds, const io::TruthView& tv) {
 
 }  // namespace
 
+namespace detail {
+io::Dataset dataset_of_ranges(const io::RangesFile& ranges, const std::string& dataset_dir) {
+  io::Dataset ds = io::read_dataset(dataset_dir);
+  if (ranges.rig) {
+    if (ranges.rig->size() != ds.rig.size())
+      throw InputError(dataset_dir + "/dataset.json", 0, "rig",
+                       "the ranges were made with a rig of " + std::to_string(ranges.rig->size()) +
+                           " cameras, the data set has " + std::to_string(ds.rig.size()));
+    ds.rig = *ranges.rig;
+  }
+  return ds;
+}
+}  // namespace detail
+
 void RangeScoreParams::validate() const {
   if (!(tolerance_px > 0 && tolerance_px < 100))
     throw InputError("range score", 0, "tolerance_px", "must be in (0, 100) px");
@@ -109,15 +124,7 @@ void RangeScoreParams::validate() const {
 RangeScore score_ranges(const io::RangesFile& ranges, const std::string& dataset_dir,
                         const RangeScoreParams& params, const ProgressFn& progress) {
   params.validate();
-  io::Dataset ds = io::read_dataset(dataset_dir);
-  // The features' pixels are in the images rectified with the rig they were ranged with.
-  if (ranges.rig) {
-    if (ranges.rig->size() != ds.rig.size())
-      throw InputError(dataset_dir + "/dataset.json", 0, "rig",
-                       "the ranges were made with a rig of " + std::to_string(ranges.rig->size()) +
-                           " cameras, the data set has " + std::to_string(ds.rig.size()));
-    ds.rig = *ranges.rig;
-  }
+  const io::Dataset ds = detail::dataset_of_ranges(ranges, dataset_dir);
   const io::DatasetTruth truth = io::read_truth(dataset_dir);
   std::unordered_map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < ds.views.size(); ++i) index[ds.views[i].id] = i;

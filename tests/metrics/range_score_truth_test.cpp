@@ -10,47 +10,12 @@
 #include "evg/io/image_io.hpp"
 #include "evg/metrics/range_score.hpp"
 #include "evg/test/temp_dir.hpp"
+#include "tiny_truth_dataset.hpp"
 
 namespace evg::metrics {
 namespace {
 
-constexpr double kZ = 2.0;
-
-// Writes the data set and returns its rig.
-Rig write_tiny_dataset(const std::string& dir) {
-  EquilateralRigParams rp;
-  rp.width = 64;
-  rp.height = 48;
-  io::Dataset ds;
-  ds.name = "tiny";
-  ds.rig = make_equilateral_rig(rp);
-  io::ViewRecord v;
-  v.id = "v000";
-  for (int c = 0; c < 3; ++c) v.textured.push_back("t" + std::to_string(c) + ".png");
-  ds.views.push_back(v);
-  std::filesystem::create_directories(dir + "/truth");
-  io::write_dataset(dir, ds);
-  io::DatasetTruth truth;
-  truth.rig = ds.rig;
-  truth.cameras.resize(3);
-  truth.material_names = {"carpet", "walls"};
-  io::TruthView tv;
-  tv.id = "v000";
-  for (int c = 0; c < 3; ++c) {
-    ImageF depth(64, 48, 1, float(kZ));
-    ImageU8 material(64, 48, 1, 0);
-    for (int y = 0; y < 48; ++y)
-      for (int x = 32; x < 64; ++x) material.at(x, y) = 1;
-    depth.at(5, 5) = 0.0f;  // a pixel that saw nothing
-    tv.depth.push_back("truth/d" + std::to_string(c) + ".exr");
-    tv.material.push_back("truth/m" + std::to_string(c) + ".png");
-    io::write_exr(dir + "/" + tv.depth.back(), depth);
-    io::write_png(dir + "/" + tv.material.back(), material);
-  }
-  truth.views.push_back(tv);
-  io::write_truth(dir, truth);
-  return ds.rig;
-}
+constexpr double kZ = kTinyDepth;
 
 // A feature at pixel (x, y) of camera 0 whose best z-depth is kZ + dz.
 evg::RangedFeature feature(const Rig& rig, int x, int y, double dz) {
@@ -67,7 +32,7 @@ evg::RangedFeature feature(const Rig& rig, int x, int y, double dz) {
 
 TEST(RangeScore, CorrectWithinOnePixelOfDisparityByMaterial) {
   test::TempDir dir;
-  const Rig rig = write_tiny_dataset(dir.path());
+  const Rig rig = write_tiny_truth_dataset(dir.path());
   const double tol = kZ * kZ / (rig.cameras[0].model.fx * 0.12);  // equilateral: b = 0.12 m
   io::RangesFile file;
   evg::ViewRanges view;
@@ -109,7 +74,7 @@ TEST(RangeScore, CorrectWithinOnePixelOfDisparityByMaterial) {
 
 TEST(RangeScore, UnknownViewAndBadParametersAreErrors) {
   test::TempDir dir;
-  (void)write_tiny_dataset(dir.path());
+  (void)write_tiny_truth_dataset(dir.path());
   io::RangesFile file;
   file.views.push_back({"v999", {}});
   EXPECT_THROW((void)score_ranges(file, dir.path(), RangeScoreParams{}), InputError);

@@ -74,6 +74,14 @@ std::vector<double> range_probabilities(const RangedFeature& feature, const Sens
     sum += post[k];
   }
   for (double& p : post) p /= sum;
+  // A gross mismatch leaves the range where the prior puts it (docs/sensor-model.md).
+  if (const double e = model.gross_error_probability; e > 0) {
+    double prior_sum = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      if (std::isfinite(feature.costs[k])) prior_sum += prior[k];
+    for (std::size_t k = 0; k < n; ++k)
+      if (std::isfinite(feature.costs[k])) post[k] = (1 - e) * post[k] + e * prior[k] / prior_sum;
+  }
   return post;
 }
 

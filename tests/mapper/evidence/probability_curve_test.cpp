@@ -84,6 +84,27 @@ TEST(ProbabilityCurve, NonFiniteCostsGetNoProbability) {
   EXPECT_EQ(sum(range_probabilities(f, SensorModel())), 0.0);
 }
 
+TEST(ProbabilityCurve, AGrossErrorRateMixesThePriorIntoThePosterior) {
+  RangedFeature f = noisy_curve(40, 7);
+  f.costs[12] = 2.0f;
+  f.costs[30] = std::numeric_limits<float>::infinity();  // outside an image: still nothing
+  SensorModel plain, gross;
+  gross.gross_error_probability = 0.25;
+  const auto p = range_probabilities(f, plain), g = range_probabilities(f, gross);
+  // The prior over the finite hypotheses: the default prior without hypothesis 30.
+  std::vector<double> prior = default_prior(40, plain);
+  prior[30] = 0;
+  const double finite = sum(prior);
+  for (std::size_t k = 0; k < 40; ++k)
+    EXPECT_NEAR(g[k], 0.75 * p[k] + 0.25 * prior[k] / finite, 1e-12) << k;
+  EXPECT_EQ(g[30], 0.0);
+  EXPECT_NEAR(sum(g), 1.0, 1e-12);
+  // Rate 0 is the plain posterior, bit for bit.
+  SensorModel zero;
+  zero.gross_error_probability = 0.0;
+  EXPECT_EQ(range_probabilities(f, zero), p);
+}
+
 TEST(ProbabilityCurve, MismatchedLengthsAreAShapeError) {
   RangedFeature f = noisy_curve(30, 6);
   f.ranges.pop_back();

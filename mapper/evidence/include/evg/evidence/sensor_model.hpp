@@ -9,9 +9,12 @@ namespace evg::mapper {
 
 struct SensorModel {
   // Match curve -> probability (Bayes' rule with the curve's own histogram).
-  double noise_sigma_grey = 0.5;      ///< G: noise of the correct match's RMS value [grey levels]
-  int histogram_bins = 16;            ///< H: bins of the curve's own cost histogram
-  double prior_far_bias = 0.5;        ///< default prior P(D=k) ~ 1 + bias * k / (n - 1) [1]
+  double noise_sigma_grey = 0.5;  ///< G: noise of the correct match's RMS value [grey levels]
+  int histogram_bins = 16;        ///< H: bins of the curve's own cost histogram
+  double prior_far_bias = 0.5;    ///< default prior P(D=k) ~ 1 + bias * k / (n - 1) [1]
+  /// Chance that the curve's dip is no surface at all (a gross mismatch): this much of the
+  /// posterior is the prior itself, (1 - e) P(D=k | curve) + e P(D=k) [1]
+  double gross_error_probability = 0.0;
   double min_peak_probability = 0.0;  ///< rays whose best P(D=k) is below this are skipped [1]
   double min_uniqueness = 0.1;  ///< skip rays whose second minimum cost is < (1 + this) x best [1]
 
