@@ -106,6 +106,13 @@ Pose displacement(Family f, const Level& l, const Vec3& rig, const Vec3& axis, D
   return Eigen::Translation3d(rig + t) * R * Eigen::Translation3d(-rig);
 }
 
+// A pose as its 3 x 4 matrix, row by row (rotation | translation), for peers to read back.
+nlohmann::json pose_rows(const Pose& T) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
+  return rows;
+}
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -119,6 +126,7 @@ struct Trial {
   double injected_m = 0, injected_deg = 0, injected_worst_m = 0;
   double translation_error_m = 0, rotation_error_deg = 0, worst_m = 0, seconds = 0;
   double worst_from_undisplaced_m = 0;  // against the registration started at the truth
+  Pose injected = Pose::Identity();     // the first guess T_working_partial (the truth: identity)
   int iterations = 0;
   bool converged = false, weak = false, success = false, same_minimum = false;
   std::string weak_names;
@@ -337,6 +345,7 @@ void run_stress(const StressArgs& a) {
           t.level = int(l);
           t.trial = k;
           t.family = f;
+          t.injected = E;
           t.injected_m = (E * info.rig - info.rig).norm();
           t.injected_deg = rotation_angle(E.linear()) / kRad;
           t.injected_worst_m = mapper::worst_displacement(E, Pose::Identity(), judged);
@@ -370,6 +379,8 @@ void run_stress(const StressArgs& a) {
   j["trials_per_level"] = trials;
   j["samples"] = params.samples;
   j["residual"] = a.residual;
+  j["normalised_log_odds"] = params.normalised_log_odds;
+  j["occupied_log_odds"] = params.occupied_log_odds;
   j["success_worst_displacement_m"] = kSuccessMetres;
   j["judged_radius_m"] = kRadiusMetres;
   j["hallway_axis"] = {axis.x(), axis.y(), axis.z()};
@@ -397,6 +408,7 @@ void run_stress(const StressArgs& a) {
                            {"injected_m", t.injected_m},
                            {"injected_deg", t.injected_deg},
                            {"injected_worst_m", t.injected_worst_m},
+                           {"injected_pose", pose_rows(t.injected)},
                            {"translation_error_m", t.translation_error_m},
                            {"rotation_error_deg", t.rotation_error_deg},
                            {"worst_displacement_m", t.worst_m},
