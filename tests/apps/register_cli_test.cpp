@@ -3,6 +3,7 @@
 // the stress run writes its table (and its plot where matplotlib is installed).
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -96,6 +97,19 @@ TEST_F(RegisterCli, StressRegistrationWritesItsTable) {
   for (const auto& t : j["trials"]) {
     EXPECT_TRUE(t["weak"].is_boolean());
     EXPECT_GE(t["worst_displacement_m"].get<double>(), 0.0);
+    // The first guess, for peers to start from: a rigid 3 x 4, the identity at size 0.
+    const auto& T = t["injected_pose"];
+    ASSERT_EQ(T.size(), 3u);
+    Eigen::Matrix3d R;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) R(a, b) = T[a][b].get<double>();
+    EXPECT_NEAR((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-9);
+    const Eigen::Vector3d shift(T[0][3].get<double>(), T[1][3].get<double>(),
+                                T[2][3].get<double>());
+    if (t["level"] == 0) {
+      EXPECT_NEAR((R - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+      EXPECT_NEAR(shift.norm(), 0.0, 1e-12);
+    }
   }
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
     EXPECT_TRUE(fs::exists(out + "/registration.png")) << r.output;
