@@ -49,7 +49,7 @@ ViewRanges synthetic_view(unsigned seed, int features) {
 std::vector<EvidenceRay> rays_of(const ViewRanges& v, const SensorModel& m) {
   std::vector<EvidenceRay> rays;
   for (const auto& f : v.features)
-    rays.push_back(make_evidence_ray(f, range_probabilities(f, m), RayGeometry{554.0, 0.12}, m));
+    rays.push_back(make_evidence_ray(f, evidence_probabilities(f, m), RayGeometry{554.0, 0.12}, m));
   return rays;
 }
 

@@ -85,4 +85,15 @@ std::vector<double> range_probabilities(const RangedFeature& feature, const Sens
   return post;
 }
 
+std::vector<double> evidence_probabilities(const RangedFeature& feature, const SensorModel& model,
+                                           const std::vector<double>& prior) {
+  const double e = model.gross_error_probability;
+  if (!(e > 0)) return range_probabilities(feature, model, prior);
+  SensorModel curve_only = model;
+  curve_only.gross_error_probability = 0.0;
+  std::vector<double> p = range_probabilities(feature, curve_only, prior);
+  for (double& v : p) v *= 1.0 - e;
+  return p;
+}
+
 }  // namespace evg::mapper

@@ -28,19 +28,19 @@ std::vector<EvidenceRay> convert_rays(const DenseGrid<float>& grid, const ViewRa
                                       const std::vector<RayGeometry>& geometry,
                                       const SensorModel& model, bool prior_probe) {
   std::vector<EvidenceRay> rays(view.features.size());
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, rays.size(), kRaysPerTask), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const RangedFeature& f = view.features[i];
-          if (f.best < 0 || f.ranges.empty() || f.camera < 0 ||
-              std::size_t(f.camera) >= geometry.size())
-            continue;
-          const std::vector<double> prior =
-              prior_probe ? probe_prior(grid, f, model) : std::vector<double>();
-          rays[i] =
-              make_evidence_ray(f, range_probabilities(f, model, prior), geometry[f.camera], model);
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), kRaysPerTask),
+                    [&](const auto& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        const RangedFeature& f = view.features[i];
+                        if (f.best < 0 || f.ranges.empty() || f.camera < 0 ||
+                            std::size_t(f.camera) >= geometry.size())
+                          continue;
+                        const std::vector<double> prior =
+                            prior_probe ? probe_prior(grid, f, model) : std::vector<double>();
+                        rays[i] = make_evidence_ray(f, evidence_probabilities(f, model, prior),
+                                                    geometry[f.camera], model);
+                      }
+                    });
   return rays;
 }
 

@@ -105,6 +105,21 @@ TEST(ProbabilityCurve, AGrossErrorRateMixesThePriorIntoThePosterior) {
   EXPECT_EQ(range_probabilities(f, zero), p);
 }
 
+TEST(ProbabilityCurve, TheEvidenceLeavesTheGrossErrorShareOut) {
+  RangedFeature f = noisy_curve(40, 8);
+  f.costs[20] = 2.0f;
+  SensorModel plain, gross;
+  gross.gross_error_probability = 0.2;
+  const auto bayes = range_probabilities(f, plain);
+  const auto evidence = evidence_probabilities(f, gross);
+  // The curve's part only, scaled by 1 - e: no floor of prior under the far hypotheses.
+  for (std::size_t k = 0; k < 40; ++k) EXPECT_NEAR(evidence[k], 0.8 * bayes[k], 1e-15) << k;
+  EXPECT_LT(evidence[39], 1e-6);
+  EXPECT_GT(range_probabilities(f, gross)[39], 0.2 / 40 * 0.9);  // the posterior keeps it
+  // Without a gross-error share the evidence is the posterior, bit for bit.
+  EXPECT_EQ(evidence_probabilities(f, plain), bayes);
+}
+
 TEST(ProbabilityCurve, MismatchedLengthsAreAShapeError) {
   RangedFeature f = noisy_curve(30, 6);
   f.ranges.pop_back();

@@ -21,4 +21,13 @@ namespace evg::mapper {
                                                       const SensorModel& model,
                                                       const std::vector<double>& prior = {});
 
+/// What a ray's evidence is built from: the curve's part of the posterior alone,
+/// (1 - e) P_bayes(D = k | curve), e the model's gross_error_probability. The gross-error share
+/// says nothing of where along the ray the surface is, so it adds neither occupied nor empty
+/// evidence (and the ray keeps the few hypotheses of its dips instead of all of them). The same
+/// as range_probabilities() when e is 0. Throws as range_probabilities().
+[[nodiscard]] std::vector<double> evidence_probabilities(const RangedFeature& feature,
+                                                         const SensorModel& model,
+                                                         const std::vector<double>& prior = {});
+
 }  // namespace evg::mapper
