@@ -42,12 +42,6 @@ const std::vector<metrics::FitParameter>& fittable() {
   return params;
 }
 
-double mapper::SensorModel::*member_of(const std::string& name) {
-  for (const mapper::SensorParameter& p : mapper::sensor_parameters())
-    if (p.name == name) return p.member;
-  throw InputError("--fit", 0, name, "not a sensor parameter");
-}
-
 std::vector<metrics::FitParameter> parameters_to_fit(const std::vector<std::string>& names) {
   std::vector<metrics::FitParameter> out;
   // In fittable()'s order, so the scan always runs over the noise sigma when it is fitted.
@@ -121,7 +115,8 @@ void run(const LikelihoodArgs& a) {
   if (!a.fit.empty()) {
     const std::vector<metrics::FitParameter> params = parameters_to_fit(a.fit);
     auto with = [&](mapper::SensorModel m, const std::vector<double>& values) {
-      for (std::size_t i = 0; i < params.size(); ++i) m.*member_of(params[i].name) = values[i];
+      for (std::size_t i = 0; i < params.size(); ++i)
+        m.*mapper::sensor_parameter_member(params[i].name, "--fit") = values[i];
       return m;
     };
     const metrics::LikelihoodFit fit = metrics::fit_likelihood(

@@ -70,6 +70,12 @@ const std::vector<SensorParameter>& sensor_parameters() {
   return params;
 }
 
+double SensorModel::*sensor_parameter_member(const std::string& name, const std::string& key) {
+  for (const SensorParameter& p : sensor_parameters())
+    if (p.name == name) return p.member;
+  throw InputError(key, 0, name, "not a sensor parameter");
+}
+
 void SensorModel::validate(const std::string& where) const {
   for (const auto& p : sensor_parameters())
     check_range(where, p.name, this->*p.member, p.lower, p.upper);

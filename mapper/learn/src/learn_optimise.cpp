@@ -16,15 +16,10 @@ nlopt::algorithm algorithm_of(const std::string& name) {
   return nlopt::LN_BOBYQA;
 }
 
-double SensorModel::*member_of(const std::string& name) {
-  for (const SensorParameter& p : sensor_parameters())
-    if (p.name == name) return p.member;
-  throw InputError("", 0, name, "not a sensor parameter");
-}
-
 SensorModel with_values(SensorModel m, const std::vector<LearnedParameter>& params,
                         const std::vector<double>& values) {
-  for (std::size_t i = 0; i < params.size(); ++i) m.*member_of(params[i].name) = values[i];
+  for (std::size_t i = 0; i < params.size(); ++i)
+    m.*sensor_parameter_member(params[i].name) = values[i];
   return m;
 }
 
@@ -122,7 +117,8 @@ LearnResult learn_sensor_model(const LearnData& data, const SensorModel& start,
   std::vector<double> x(n);
   for (std::size_t i = 0; i < n; ++i) {  // the start model, clamped into the search box
     const LearnedParameter& p = options.parameters[i];
-    x[i] = std::clamp((start.*member_of(p.name) - p.lower) / (p.upper - p.lower), 0.0, 1.0);
+    x[i] = std::clamp((start.*sensor_parameter_member(p.name) - p.lower) / (p.upper - p.lower), 0.0,
+                      1.0);
   }
   double best_score = 0;
   try {

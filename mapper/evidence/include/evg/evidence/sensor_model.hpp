@@ -68,6 +68,11 @@ struct SensorParameter {
 /// All double parameters of the model, in a fixed order (the JSON keys).
 [[nodiscard]] const std::vector<SensorParameter>& sensor_parameters();
 
+/// The member of the double parameter named `name`. Throws evg::InputError naming `key` (the
+/// option or file that gave the name) and the name when it is no sensor parameter.
+[[nodiscard]] double SensorModel::*sensor_parameter_member(const std::string& name,
+                                                           const std::string& key = "");
+
 /// JSON text of the model (every key, with "format": "evgrid-sensor-model", "version": 1).
 [[nodiscard]] std::string sensor_model_to_json(const SensorModel& model);
 /// Parses JSON text; missing keys keep their defaults, unknown keys throw evg::InputError
