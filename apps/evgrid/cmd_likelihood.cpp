@@ -38,6 +38,7 @@ const std::vector<metrics::FitParameter>& fittable() {
   static const std::vector<metrics::FitParameter> params{
       {"noise_sigma_grey", 0.25, 20.0, 0.5, true},
       {"gross_error_probability", 0.0, 0.9, 0.1, false},
+      {"gross_error_uniqueness", 0.01, 20.0, 1.0, true},
   };
   return params;
 }
@@ -50,7 +51,9 @@ std::vector<metrics::FitParameter> parameters_to_fit(const std::vector<std::stri
   for (const std::string& n : names)
     if (std::none_of(fittable().begin(), fittable().end(),
                      [&](const metrics::FitParameter& p) { return p.name == n; }))
-      throw InputError("--fit", 0, n, "can fit noise_sigma_grey and gross_error_probability only");
+      throw InputError(
+          "--fit", 0, n,
+          "can fit noise_sigma_grey, gross_error_probability and gross_error_uniqueness only");
   return out;
 }
 
@@ -63,6 +66,7 @@ nlohmann::json calibration_json(const metrics::LikelihoodCalibration& c,
   nlohmann::json j = nlohmann::json::parse(metrics::likelihood_calibration_json(c));
   j["noise_sigma_grey"] = model.noise_sigma_grey;
   j["gross_error_probability"] = model.gross_error_probability;
+  j["gross_error_uniqueness"] = model.gross_error_uniqueness;
   return j;
 }
 
@@ -165,7 +169,7 @@ const RegisterCommand kLikelihood{
        sub.add_option("--model", a->model_path, "sensor model JSON (default: the built-in one)");
        sub.add_option("--fit", a->fit,
                       "fit these by the least mean log loss: noise_sigma_grey (0.25-20), "
-                      "gross_error_probability (0-0.9)")
+                      "gross_error_probability (0-0.9), gross_error_uniqueness (0.01-20)")
            ->delimiter(',');
        sub.add_option("--save-model", a->save_model, "write the fitted model here (JSON)");
        sub.add_option("--bins", a->bins, "reliability-diagram bins")->capture_default_str();

@@ -282,9 +282,8 @@ void rasterise_cone_reference(const EvidenceRay& ray, const SensorModel& m, cons
 #else
 #define EVG_ALSO_FOR_X86_64_V2 __attribute__((target_clones("arch=x86-64-v2", "default")))
 #endif
-EVG_ALSO_FOR_X86_64_V2 void rasterise_cone(
-    const EvidenceRay& ray, const SensorModel& m, const GridSpec& spec,
-    std::vector<CellEvidence>& out) {
+EVG_ALSO_FOR_X86_64_V2 void rasterise_cone(const EvidenceRay& ray, const SensorModel& m,
+                                           const GridSpec& spec, std::vector<CellEvidence>& out) {
   if (ray.empty()) return;
   const double s = spec.cell_size;
   const ConeSlicer slicer(ray, m, spec);

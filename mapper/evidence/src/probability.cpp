@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "evg/core/error.hpp"
+#include "evg/evidence/evidence.hpp"
 
 namespace evg::mapper {
 namespace {
@@ -75,7 +76,7 @@ std::vector<double> range_probabilities(const RangedFeature& feature, const Sens
   }
   for (double& p : post) p /= sum;
   // A gross mismatch leaves the range where the prior puts it (docs/sensor-model.md).
-  if (const double e = model.gross_error_probability; e > 0) {
+  if (const double e = gross_error_rate(feature, model); e > 0) {
     double prior_sum = 0;
     for (std::size_t k = 0; k < n; ++k)
       if (std::isfinite(feature.costs[k])) prior_sum += prior[k];
@@ -85,9 +86,16 @@ std::vector<double> range_probabilities(const RangedFeature& feature, const Sens
   return post;
 }
 
+double gross_error_rate(const RangedFeature& feature, const SensorModel& model) {
+  const double e = model.gross_error_probability, scale = model.gross_error_uniqueness;
+  if (!(e > 0) || !(scale > 0)) return e;
+  const double u = uniqueness(feature) / scale;  // infinite for a curve with one dip: rate 0
+  return std::isfinite(u) ? e / (1.0 + u * u) : 0.0;
+}
+
 std::vector<double> evidence_probabilities(const RangedFeature& feature, const SensorModel& model,
                                            const std::vector<double>& prior) {
-  const double e = model.gross_error_probability;
+  const double e = gross_error_rate(feature, model);
   if (!(e > 0)) return range_probabilities(feature, model, prior);
   SensorModel curve_only = model;
   curve_only.gross_error_probability = 0.0;

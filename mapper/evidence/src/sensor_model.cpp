@@ -40,6 +40,7 @@ const std::vector<SensorParameter>& sensor_parameters() {
       {"noise_sigma_grey", &SensorModel::noise_sigma_grey, 0.05, 20.0, "grey levels"},
       {"prior_far_bias", &SensorModel::prior_far_bias, 0.0, 10.0, "1"},
       {"gross_error_probability", &SensorModel::gross_error_probability, 0.0, 0.99, "1"},
+      {"gross_error_uniqueness", &SensorModel::gross_error_uniqueness, 0.0, 100.0, "1"},
       {"min_peak_probability", &SensorModel::min_peak_probability, 0.0, 1.0, "1"},
       {"min_uniqueness", &SensorModel::min_uniqueness, 0.0, 10.0, "1"},
       {"range_sigma_px", &SensorModel::range_sigma_px, 0.01, 10.0, "px"},

@@ -120,6 +120,37 @@ TEST(ProbabilityCurve, TheEvidenceLeavesTheGrossErrorShareOut) {
   EXPECT_EQ(evidence_probabilities(f, plain), bayes);
 }
 
+TEST(ProbabilityCurve, TheGrossErrorRateFallsWithTheCurvesUniqueness) {
+  // Best cost 10 at hypothesis 10; the rival dip (outside its +-2 neighbours) at 10 (1 + u).
+  auto curve = [](double u) {
+    RangedFeature f = noisy_curve(40, 9);
+    f.costs[10] = 10.0f;
+    f.costs[30] = float(10.0 * (1.0 + u));
+    f.best = 10;
+    return f;
+  };
+  SensorModel m;
+  m.gross_error_probability = 0.3;
+  EXPECT_EQ(gross_error_rate(curve(0.5), m), 0.3);  // no uniqueness scale: one rate for all
+  m.gross_error_uniqueness = 0.5;
+  EXPECT_NEAR(gross_error_rate(curve(0.5), m), 0.15, 1e-6);  // u at the scale: half the rate
+  EXPECT_NEAR(gross_error_rate(curve(1.5), m), 0.03, 1e-6);  // e / (1 + 3^2)
+  EXPECT_NEAR(gross_error_rate(curve(0.0), m), 0.3, 1e-6);   // two equal dips: the full rate
+  RangedFeature one_dip = noisy_curve(5, 3);
+  one_dip.costs = {10, 11, 12, 11, 10.5f};
+  one_dip.best = 0;
+  one_dip.costs.resize(3);  // nothing outside the best dip: uniqueness is infinite
+  one_dip.ranges.resize(3);
+  EXPECT_EQ(gross_error_rate(one_dip, m), 0.0);
+  // The posterior mixes in the curve's own rate.
+  const RangedFeature f = curve(1.5);
+  SensorModel flat = m;
+  flat.gross_error_uniqueness = 0.0;
+  flat.gross_error_probability = gross_error_rate(f, m);
+  const auto a = range_probabilities(f, m), b = range_probabilities(f, flat);
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], b[k], 1e-12) << k;
+}
+
 TEST(ProbabilityCurve, MismatchedLengthsAreAShapeError) {
   RangedFeature f = noisy_curve(30, 6);
   f.ranges.pop_back();

@@ -21,6 +21,10 @@ namespace evg::mapper {
                                                       const SensorModel& model,
                                                       const std::vector<double>& prior = {});
 
+/// The curve's gross-error rate: gross_error_probability, lowered by the curve's uniqueness
+/// when gross_error_uniqueness is set (sensor_model.hpp).
+[[nodiscard]] double gross_error_rate(const RangedFeature& feature, const SensorModel& model);
+
 /// What a ray's evidence is built from: the curve's part of the posterior alone,
 /// (1 - e) P_bayes(D = k | curve), e the model's gross_error_probability. The gross-error share
 /// says nothing of where along the ray the surface is, so it adds neither occupied nor empty

@@ -15,6 +15,10 @@ struct SensorModel {
   /// Chance that the curve's dip is no surface at all (a gross mismatch): this much of the
   /// posterior is the prior itself, (1 - e) P(D=k | curve) + e P(D=k) [1]
   double gross_error_probability = 0.0;
+  /// The gross-error rate falls with the curve's uniqueness u (docs/sensor-model.md):
+  /// e(u) = e / (1 + (u / this)^2), so a curve with one clear dip is rarely a mismatch and one
+  /// with a near rival often is. 0: the same rate for every curve [1]
+  double gross_error_uniqueness = 0.0;
   double min_peak_probability = 0.0;  ///< rays whose best P(D=k) is below this are skipped [1]
   double min_uniqueness = 0.1;  ///< skip rays whose second minimum cost is < (1 + this) x best [1]
 
