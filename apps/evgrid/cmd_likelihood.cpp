@@ -64,9 +64,8 @@ metrics::PosteriorFn posterior_of(const mapper::SensorModel& model) {
 nlohmann::json calibration_json(const metrics::LikelihoodCalibration& c,
                                 const mapper::SensorModel& model) {
   nlohmann::json j = nlohmann::json::parse(metrics::likelihood_calibration_json(c));
-  j["noise_sigma_grey"] = model.noise_sigma_grey;
-  j["gross_error_probability"] = model.gross_error_probability;
-  j["gross_error_uniqueness"] = model.gross_error_uniqueness;
+  for (const metrics::FitParameter& p : fittable())  // the model's values of what --fit moves
+    j[p.name] = model.*mapper::sensor_parameter_member(p.name);
   return j;
 }
 

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "evg/test/cli_run.hpp"
@@ -16,13 +15,9 @@ namespace fs = std::filesystem;
 
 using evg::test::CliRun;
 using evg::test::evgrid;
+using evg::test::read_json;
 
 class LikelihoodCli : public evg::test::QuickHallwayCli {};
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 TEST_F(LikelihoodCli, TheFitLowersTheLogLossAndSavesTheModelItReports) {
   const std::string ranges = tmp_->file("l.evr"), json = tmp_->file("l.json"),

@@ -2,6 +2,8 @@
 // Command-line tests on one quick hallway data set, simulated once per test suite.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "evg/test/cli_run.hpp"
@@ -12,6 +14,12 @@ namespace evg::test {
 /// Runs the evgrid binary under test with `args` in `tmp`.
 inline CliRun evgrid(const std::string& args, const TempDir& tmp) {
   return run_cli(EVG_EVGRID, args, tmp);
+}
+
+/// A JSON file a command wrote, parsed.
+inline nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
 }
 
 /// A fixture whose suite shares `dataset()`: `evgrid simulate scenes/hallway.scene --quick`.

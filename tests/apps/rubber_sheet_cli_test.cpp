@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "evg/io/ranges_io.hpp"
@@ -18,13 +17,9 @@ namespace fs = std::filesystem;
 using evg::test::CliRun;
 
 using evg::test::evgrid;
+using evg::test::read_json;
 
 class RubberSheetCli : public evg::test::QuickHallwayCli {};
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 TEST_F(RubberSheetCli, StereoWritesTheFieldViewByViewWithAOnePixelSearch) {
   const std::string field = tmp_->file("field.json"), ranges = tmp_->file("r.evr");
