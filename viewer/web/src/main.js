@@ -220,6 +220,9 @@ async function start() {
     selectedStop: () => stops.selected,
     // Where stop i appears on the page [CSS px], for clicking it.
     stopOnScreen: (i) => {
+      // The camera's matrices follow its pose only when a frame is drawn; a call between a
+      // move and the next frame (a busy machine) must not see the last frame's view.
+      camera.updateMatrixWorld();
       const p = stops.markers[i].getWorldPosition(new THREE.Vector3()).project(camera);
       const r = renderer.domElement.getBoundingClientRect();
       return { x: r.left + ((p.x + 1) / 2) * r.width, y: r.top + ((1 - p.y) / 2) * r.height };

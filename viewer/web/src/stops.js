@@ -46,6 +46,7 @@ export class Stops {
 
   // The stop under the pointer (normalised device coordinates), or -1.
   pick(ndc, camera) {
+    camera.updateMatrixWorld();  // the pose may have moved since the last frame drawn
     this.raycaster.setFromCamera(ndc, camera);
     const hit = this.raycaster.intersectObjects(this.markers, false)[0];
     return hit ? hit.object.userData.stopIndex : -1;
