@@ -29,7 +29,7 @@ struct LearnArgs {
   std::string algorithm = "bobyqa";
   int max_evals = 80, stride = 2;
   double unknown_penalty = 200.0, miss_penalty = 200.0;
-  bool resume = false, no_overhead = false, no_prior_probe = false;
+  bool resume = false, no_overhead = false, no_training_camera = false, no_prior_probe = false;
 };
 
 std::string beside(const std::string& model_path, const std::string& suffix) {
@@ -143,6 +143,7 @@ void run_learn(const LearnArgs& a) {
                                          : learning_ranges(ds, views, ranges_cache, a.resume);
   mapper::ColourSourceSelection sel;
   sel.include_overhead = !a.no_overhead;
+  sel.include_training = !a.no_training_camera;
   for (std::size_t v : views) sel.view_ids.push_back(ds.views[v].id);
   data.sources = mapper::load_colour_sources(ds, sel, progress_printer());
   std::fprintf(stderr, "learning %zu parameters on %zu views (%zu images), %d evaluations\n",
@@ -189,6 +190,8 @@ void setup(CLI::App& sub) {
   sub.add_option("--unknown-penalty", a->unknown_penalty, "grey^2 per fraction unknown");
   sub.add_option("--miss-penalty", a->miss_penalty, "grey^2 per fraction of rays missing");
   sub.add_flag("--no-overhead", a->no_overhead, "leave the overhead views out");
+  sub.add_flag("--no-training-camera", a->no_training_camera,
+               "leave the training camera's views out (docs/dataset.md)");
   sub.add_flag("--no-prior-probe", a->no_prior_probe, "map without the Prior Probe");
   sub.callback([a] { run_learn(*a); });
 }

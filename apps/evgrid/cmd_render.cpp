@@ -27,6 +27,7 @@ struct RenderArgs {
   std::vector<std::string> heights{"mouse", "knee", "eye"};
   float threshold = kOccupiedAbove;
   bool no_overhead = false;
+  bool no_training_camera = false;
   bool no_colour_correction = false;
   int stride = 1, between = 1, width = 720, height = 300;
   double fps = 4.0;
@@ -43,6 +44,7 @@ io::SparseColours colours_for(const RenderArgs& a, const DenseGrid<float>& grid)
       read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   mapper::ColourSourceSelection sel;
   sel.include_overhead = !a.no_overhead;
+  sel.include_training = !a.no_training_camera;
   if (!a.views.empty())
     for (std::size_t v : mapper::parse_view_list(ds, a.views))
       sel.view_ids.push_back(ds.views[v].id);
@@ -132,6 +134,8 @@ void setup(CLI::App& sub) {
   add_calibration_option(sub, a->calibration, a->no_colour_correction);
   sub.add_option("--views", a->views, "ground views to colour from (default: all)");
   sub.add_flag("--no-overhead", a->no_overhead, "do not colour from the overhead views");
+  sub.add_flag("--no-training-camera", a->no_training_camera,
+               "do not colour from the training camera's views");
   sub.add_option("--colours", a->colours_path, "colour file (default: GRID's .colour.evc)");
   sub.add_option("--colours-out", a->colours_out, "write the projected colours here");
   sub.add_option("--threshold", a->threshold, "log-odds above which a cell is opaque");

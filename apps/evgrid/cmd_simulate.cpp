@@ -22,6 +22,7 @@ struct SimulateArgs {
   bool quick = false;
   bool no_imperfections = false;
   bool no_pictures = false;
+  bool training_camera = false;
   int threads = 0;
 };
 
@@ -35,6 +36,8 @@ void run_simulate(const SimulateArgs& a) {
   options.threads = a.threads;
   options.validate();
   sim::Scene scene = sim::load_scene(a.scene_path);
+  // The scene's own training camera wins; the flag adds the default one where it has none.
+  if (a.training_camera && !scene.training_camera) scene.training_camera.emplace();
   if (a.quick) sim::make_quick(scene);
   const sim::SimulateResult r = sim::simulate(scene, options, a.out_dir, progress_printer());
   std::printf("data set   %s  (%zu views, %zu camera images, seed %llu)\n", r.out_dir.c_str(),
@@ -69,6 +72,9 @@ const RegisterCommand kSimulate{Command{
                    "Ideal cameras (no distortion, offsets, misalignment, gamma, noise, blur) and "
                    "an exact reported calibration");
       sub.add_flag("--no-pictures", a->no_pictures, "Skip the contact sheets under pictures/");
+      sub.add_flag("--training-camera", a->training_camera,
+                   "Add the default training camera (docs/scenes.md `training_camera`) when the "
+                   "scene has none: one learning-only view per stop");
       sub.add_option("--threads", a->threads, "Worker threads (0: all cores)")
           ->check(CLI::Range(0, 1024))
           ->capture_default_str();

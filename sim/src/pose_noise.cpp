@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "evg/core/error.hpp"
 #include "evg/sim/simulate_random.hpp"
@@ -123,12 +124,20 @@ std::vector<Pose> reported_poses(const std::vector<PlannedView>& views, const io
   Vec3 drift_t = Vec3::Zero();  // accumulated world-frame position error [m]
   double drift_yaw = 0.0;       // accumulated heading error [rad]
   int drift_stop = 0;           // the stop the accumulated error belongs to
+  std::vector<std::size_t> first_of_stop;  // index of each stop's first ground view
   for (std::size_t i = 0; i < views.size(); ++i) {
     const PlannedView& v = views[i];
     if (v.kind == io::ViewKind::kOverhead) {
       reported.push_back(v.T_world_rig);
       continue;
     }
+    if (v.kind == io::ViewKind::kTraining) {  // rides the rig: its stop's first view's pose
+      if (v.stop < 0 || std::size_t(v.stop) >= first_of_stop.size())
+        throw std::logic_error("reported_poses: training view " + v.id + " of no earlier stop");
+      reported.push_back(reported[first_of_stop[std::size_t(v.stop)]]);
+      continue;
+    }
+    if (std::size_t(v.stop) >= first_of_stop.size()) first_of_stop.resize(v.stop + 1, i);
     for (; drift_stop < v.stop; ++drift_stop) {  // one walk step per stop, seeded by the stop
       SeededStream step(derive_seed(seed, {kStreamDrift, std::uint64_t(drift_stop + 1)}));
       drift_t.x() += n.drift_m_per_stop * step.normal();

@@ -86,7 +86,31 @@ void ImperfectionParams::validate() const {
           "calibration_residual_px", "must be in [0, 20) px");
 }
 
+void TrainingCameraParams::validate() const {
+  if (!(position.allFinite() && position.norm() < 5))
+    throw InputError("training_camera", 0, "position", "must lie within 5 m of the rig");
+  if (!(std::abs(pitch_rad) <= kPi / 2))
+    throw InputError("training_camera", 0, "pitch", "must be in [-90, 90] degrees");
+  if (!(hfov_rad > 0.05 && hfov_rad < 3.0))
+    throw InputError("training_camera", 0, "hfov", "must be in (3, 170) degrees");
+  CameraModel::ideal(width, height, hfov_rad).validate("training_camera");
+}
+
+RigCamera TrainingCameraParams::camera() const {
+  validate();
+  RigCamera c;
+  c.name = "train";
+  c.model = CameraModel::ideal(width, height, hfov_rad);
+  c.T_rig_camera = make_pose(position, yaw_rad, pitch_rad, 0.0);
+  c.T_rig_camera.linear() = c.T_rig_camera.linear() * R_body_optical();
+  return c;
+}
+
 void make_quick(Scene& scene) {
+  if (scene.training_camera) {
+    scene.training_camera->width = 160;
+    scene.training_camera->height = 120;
+  }
   const int full_width = scene.rig.width;
   scene.rig.width = 160;
   scene.rig.height = 120;

@@ -163,6 +163,18 @@ std::vector<Pose> parse_overhead(const YAML::Node& node, const SceneFile& file) 
   return poses;
 }
 
+TrainingCameraParams parse_training_camera(const MapReader& r) {
+  TrainingCameraParams p;
+  p.position = r.vec3("position", p.position);
+  p.yaw_rad = r.angle_deg("yaw_deg", 0.0);
+  p.pitch_rad = r.angle_deg("pitch_deg", p.pitch_rad);
+  p.width = r.integer("width", p.width);
+  p.height = r.integer("height", p.height);
+  p.hfov_rad = r.angle_deg("hfov_deg", p.hfov_rad);
+  detail::located(r, [&] { p.validate(); });
+  return p;
+}
+
 YAML::Node read_yaml(std::istream& in, const std::string& path) {
   try {
     return YAML::Load(in);
@@ -203,6 +215,7 @@ Scene parse_scene(std::istream& in, const std::string& path) {
   section(top, "traverse", scene.traverse, parse_traverse);
   section(top, "imperfections", scene.imperfections, parse_imperfections);
   section(top, "robot", scene.robot, detail::parse_robot);
+  section(top, "training_camera", scene.training_camera, parse_training_camera);
   if (top.has("overhead")) scene.overhead = parse_overhead(top.child("overhead"), file);
   if (!top.has("materials")) top.fail("materials", "required key is missing");
   detail::parse_materials(top.child("materials"), file, scene.world);

@@ -18,10 +18,17 @@ struct RunPlan {
   const Scene* scene = nullptr;
   SimulateOptions options;
   TrueCameras cameras;              ///< what renders the images
+  /// The training camera (none: empty rig): calibrated exactly, with cam0's colour response,
+  /// noise and blur, so that its colours agree with the rig's reference camera.
+  TrueCameras training;
   ReportedCalibration calibration;  ///< what the mapper is told
   std::vector<PlannedView> views;   ///< true poses
   io::Dataset dataset;              ///< reported poses and calibration, image paths
   io::DatasetTruth truth;           ///< true poses and calibration, truth image paths
+  /// The cameras that render view v: the rig, or the training camera for a training view.
+  const TrueCameras& cameras_of(std::size_t v) const {
+    return views[v].kind == io::ViewKind::kTraining ? training : cameras;
+  }
 };
 
 /// Validates the scene's run settings and draws every random quantity of the run.

@@ -45,6 +45,11 @@ RunPlan make_plan(const Scene& scene, const SimulateOptions& options) {
   plan.calibration = report_calibration(plan.cameras.rig, imperfections.calibration_residual_px,
                                         derive_seed(options.seed, {kStreamCalibration}));
   plan.views = plan_views(scene.traverse, scene.floor_z, scene.overhead);
+  if (scene.training_camera) {
+    add_training_views(plan.views);
+    plan.training.rig.cameras = {scene.training_camera->camera()};
+    plan.training.response = {plan.cameras.response.at(0)};
+  }
   check_robot_traverse(scene, plan.views);
   const std::vector<Pose> reported =
       reported_poses(plan.views, options.pose_noise, derive_seed(options.seed, {kStreamJitter}));
@@ -55,8 +60,10 @@ RunPlan make_plan(const Scene& scene, const SimulateOptions& options) {
   d.grid = scene.grid;
   d.floor_z = scene.floor_z;
   d.rig = plan.calibration.rig;
+  d.training_rig = plan.training.rig;
   io::DatasetTruth& t = plan.truth;
   t.rig = plan.cameras.rig;
+  t.training_rig = plan.training.rig;
   t.cameras = plan.cameras.response;
   t.calibration_residual_px = plan.calibration.max_residual_px;
   t.pose_noise = options.pose_noise;
@@ -68,7 +75,7 @@ RunPlan make_plan(const Scene& scene, const SimulateOptions& options) {
     const PlannedView& v = plan.views[i];
     io::ViewRecord record{v.id, v.kind, v.stop, v.heading_rad, reported[i], {}, {}};
     io::TruthView truth{v.id, v.T_world_rig, {}, {}, {}};
-    add_paths(d.rig, v, record, truth);
+    add_paths(v.kind == io::ViewKind::kTraining ? d.training_rig : d.rig, v, record, truth);
     d.views.push_back(std::move(record));
     t.views.push_back(std::move(truth));
   }

@@ -27,6 +27,9 @@ std::string view_title(const PlannedView& v, std::uint64_t seed) {
   if (v.kind == io::ViewKind::kOverhead)
     std::snprintf(buf, sizeof buf, "%s  OVERHEAD  HEADING %.0f DEG  SEED %llu", v.id.c_str(),
                   heading_deg, static_cast<unsigned long long>(seed));
+  else if (v.kind == io::ViewKind::kTraining)
+    std::snprintf(buf, sizeof buf, "%s  TRAINING CAMERA  STOP %d  HEADING %.0f DEG  SEED %llu",
+                  v.id.c_str(), v.stop, heading_deg, static_cast<unsigned long long>(seed));
   else
     std::snprintf(buf, sizeof buf, "%s  STOP %d  HEADING %.0f DEG  SEED %llu", v.id.c_str(), v.stop,
                   heading_deg, static_cast<unsigned long long>(seed));
@@ -35,7 +38,7 @@ std::string view_title(const PlannedView& v, std::uint64_t seed) {
 
 /// Rows: textured, plain, depth; columns: the cameras.
 ImageU8 view_sheet(const RunPlan& plan, std::size_t v, const std::vector<RenderedImages>& images) {
-  const Rig& rig = plan.cameras.rig;
+  const Rig& rig = plan.cameras_of(v).rig;
   const int w = std::min(kSheetTileWidth, rig.cameras[0].model.width);
   const int h = w * rig.cameras[0].model.height / rig.cameras[0].model.width;
   const double far = max_depth_m(images);
@@ -67,12 +70,13 @@ ImageU8 render_view(const Renderer& renderer, const RunPlan& plan, std::size_t v
   if (view.kind == io::ViewKind::kGround)
     T_world_projector = view.T_world_rig * scene.projector.T_rig_projector;
   std::vector<RenderedImages> images;
-  for (std::size_t c = 0; c < plan.cameras.rig.size(); ++c) {
-    const RigCamera& cam = plan.cameras.rig.cameras[c];
+  const TrueCameras& cameras = plan.cameras_of(v);
+  for (std::size_t c = 0; c < cameras.rig.size(); ++c) {
+    const RigCamera& cam = cameras.rig.cameras[c];
     RenderCamera rc;
     rc.model = cam.model;
     rc.T_world_camera = view.T_world_rig * cam.T_rig_camera;
-    rc.imperfections = plan.cameras.response[c];
+    rc.imperfections = cameras.response[c];
     rc.noise_seed = derive_seed(plan.options.seed, {kStreamSensorNoise, v, c});
     RenderedImages r = renderer.render(rc, T_world_projector, scene.projector);
     if (!record.textured.empty()) {

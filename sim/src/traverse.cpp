@@ -125,4 +125,20 @@ std::vector<PlannedView> plan_views(const TraverseParams& t, double floor_z,
   return views;
 }
 
+void add_training_views(std::vector<PlannedView>& views) {
+  std::vector<PlannedView> training;
+  int last_stop = -1;
+  for (const PlannedView& v : views) {
+    if (v.kind != io::ViewKind::kGround || v.stop == last_stop) continue;
+    last_stop = v.stop;
+    PlannedView t = v;
+    t.kind = io::ViewKind::kTraining;
+    training.push_back(t);
+  }
+  for (PlannedView& t : training) {
+    t.id = view_id(views.size());
+    views.push_back(t);
+  }
+}
+
 }  // namespace evg::sim

@@ -53,6 +53,81 @@ TEST(DatasetIo, RoundTrips) {
   EXPECT_EQ(r.path(r.views[0].plain[2]), tmp.path() + "/b2.png");
 }
 
+/// sample() with a training camera and its view of stop 0.
+Dataset with_training_view() {
+  Dataset d = sample();
+  RigCamera train;
+  train.name = "train";
+  train.model = CameraModel::ideal(320, 240, 1.5);
+  train.T_rig_camera = make_pose(Vec3(0, 0, 0.9), 0.0, 0.5);
+  d.training_rig.cameras = {train};
+  ViewRecord v;
+  v.id = "v002";
+  v.kind = ViewKind::kTraining;
+  v.stop = 0;
+  v.T_world_rig = d.views[0].T_world_rig;
+  v.plain = {"t0.png"};
+  d.views.push_back(v);
+  return d;
+}
+
+std::string refusal_key(const std::string& dir) {
+  try {
+    (void)read_dataset(dir);
+  } catch (const InputError& e) {
+    return e.key();
+  }
+  return "(none)";
+}
+
+TEST(DatasetIo, ATrainingViewRoundTripsWithItsOneCamera) {
+  test::TempDir tmp;
+  const Dataset d = with_training_view();
+  write_dataset(tmp.path(), d);
+  const Dataset r = read_dataset(tmp.path());
+  EXPECT_EQ(r.schema_version, 3);
+  ASSERT_EQ(r.training_rig.size(), 1u);
+  EXPECT_EQ(r.training_rig.cameras[0].name, "train");
+  EXPECT_EQ(r.training_rig.cameras[0].model.width, 320);
+  EXPECT_TRUE(r.training_rig.cameras[0].T_rig_camera.isApprox(d.training_rig.cameras[0].T_rig_camera,
+                                                               1e-12));
+  ASSERT_EQ(r.views.size(), 3u);
+  EXPECT_EQ(r.views[2].kind, ViewKind::kTraining);
+  EXPECT_EQ(r.views[2].stop, 0);
+  EXPECT_EQ(&r.rig_of(r.views[2]), &r.training_rig);
+  EXPECT_EQ(&r.rig_of(r.views[0]), &r.rig);
+  EXPECT_EQ(&r.rig_of(r.views[1]), &r.rig);
+  // Without one, the key is absent (what older readers saw).
+  test::TempDir plain;
+  write_dataset(plain.path(), sample());
+  std::ifstream in(plain.file("dataset.json"));
+  EXPECT_FALSE(nlohmann::json::parse(in).contains("training_rig"));
+}
+
+TEST(DatasetIo, ATrainingViewNeedsTheTrainingRigItsStopAndOneImage) {
+  test::TempDir tmp;
+  Dataset d = with_training_view();
+  d.training_rig.cameras.clear();
+  write_dataset(tmp.path(), d);
+  EXPECT_EQ(refusal_key(tmp.path()), "views[2].kind");
+  d = with_training_view();
+  d.views[2].stop = -1;
+  write_dataset(tmp.path(), d);
+  EXPECT_EQ(refusal_key(tmp.path()), "views[2].stop");
+  d = with_training_view();
+  d.views[2].plain = {"a.png", "b.png", "c.png"};  // the rig's count is not the training camera's
+  write_dataset(tmp.path(), d);
+  EXPECT_EQ(refusal_key(tmp.path()), "views[2].plain");
+  d = with_training_view();
+  d.training_rig.cameras.push_back(d.training_rig.cameras[0]);
+  write_dataset(tmp.path(), d);
+  EXPECT_EQ(refusal_key(tmp.path()), "training_rig.cameras");
+  d = with_training_view();
+  d.views[2].textured = {"x.png"};
+  write_dataset(tmp.path(), d);
+  EXPECT_EQ(refusal_key(tmp.path()), "views[2].textured");
+}
+
 TEST(DatasetIo, TruthRoundTrips) {
   test::TempDir tmp;
   std::filesystem::create_directories(tmp.file("truth"));
@@ -77,6 +152,32 @@ TEST(DatasetIo, TruthRoundTrips) {
   EXPECT_EQ(r.instance_names, t.instance_names);
   EXPECT_EQ(r.views[0].depth[0], "d0.exr");
   EXPECT_EQ(r.views[0].instance, t.views[0].instance);
+}
+
+// A training view's truth holds the training camera's one image of each kind; without a
+// training camera, one image for a rig of three is refused.
+TEST(DatasetIo, TruthOfATrainingViewHoldsOneImageOfEachKind) {
+  test::TempDir tmp;
+  std::filesystem::create_directories(tmp.file("truth"));
+  DatasetTruth t;
+  t.rig = make_equilateral_rig({});
+  t.cameras.resize(3);
+  t.training_rig.cameras = {t.rig.cameras[0]};
+  t.training_rig.cameras[0].name = "train";
+  t.views.push_back({"v000", Pose::Identity(), {"d.exr"}, {"m.png"}, {"i.png"}});
+  write_truth(tmp.path(), t);
+  const DatasetTruth r = read_truth(tmp.path());
+  ASSERT_EQ(r.training_rig.size(), 1u);
+  EXPECT_EQ(r.training_rig.cameras[0].name, "train");
+  EXPECT_EQ(r.views[0].depth, std::vector<std::string>{"d.exr"});
+  t.training_rig.cameras.clear();
+  write_truth(tmp.path(), t);
+  try {
+    (void)read_truth(tmp.path());
+    FAIL() << "one image for three cameras was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "views[0].depth");
+  }
 }
 
 /// truth.json of sample()-like truth, written and then edited as JSON by `edit`.

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "evg/sim/pose_noise.hpp"
+
 #include <cmath>
 
 #include "evg/core/error.hpp"
@@ -32,6 +34,33 @@ TEST(TraversePlan, SeedTraverseHas100GroundViewsAndTheOverheads) {
   EXPECT_NEAR(views[100].heading_rad, 0.5, 1e-12);
   EXPECT_NEAR(views[101].heading_rad, -2.0, 1e-12);
   EXPECT_TRUE(views[101].T_world_rig.isApprox(overhead[1]));
+}
+
+// The training camera rides the rig: one view per stop, after every other view (so their ids
+// stay), at the stop's first heading; reported with that view's pose, noise and all.
+TEST(TraversePlan, TrainingViewsComeOnePerStopAtItsFirstHeadingAfterTheOthers) {
+  std::vector<PlannedView> views = plan_views(seed_traverse(), 0.1, {make_pose(Vec3(2, 1, 2), 0)});
+  add_training_views(views);
+  ASSERT_EQ(views.size(), 101u + 25u);
+  EXPECT_EQ(views[100].kind, io::ViewKind::kOverhead);
+  for (int s = 0; s < 25; ++s) {
+    const PlannedView& t = views[101 + s];
+    EXPECT_EQ(t.kind, io::ViewKind::kTraining);
+    EXPECT_EQ(t.id, view_id(101 + s));
+    EXPECT_EQ(t.stop, s);
+    EXPECT_TRUE(t.T_world_rig.isApprox(views[std::size_t(s) * 4].T_world_rig, 1e-15));
+    EXPECT_DOUBLE_EQ(t.heading_rad, views[std::size_t(s) * 4].heading_rad);
+  }
+  io::PoseNoise noise;
+  noise.jitter_m = 0.01;
+  noise.drift_m_per_stop = 0.005;
+  noise.stop_rad = 0.01;
+  const std::vector<Pose> reported = reported_poses(views, noise, 7);
+  ASSERT_EQ(reported.size(), views.size());
+  for (int s = 0; s < 25; ++s) {
+    EXPECT_TRUE(reported[101 + s].isApprox(reported[std::size_t(s) * 4], 1e-15)) << "stop " << s;
+    EXPECT_FALSE(reported[101 + s].isApprox(views[101 + s].T_world_rig, 1e-6)) << "stop " << s;
+  }
 }
 
 TEST(TraversePlan, StopsAreEvenlySpacedAlongTheDirectionAtRigHeight) {

@@ -12,7 +12,14 @@ namespace evg::io {
 using detail::get;
 using detail::json;
 
-const char* to_string(ViewKind k) { return k == ViewKind::kGround ? "ground" : "overhead"; }
+const char* to_string(ViewKind k) {
+  switch (k) {
+    case ViewKind::kGround: return "ground";
+    case ViewKind::kOverhead: return "overhead";
+    case ViewKind::kTraining: return "training";
+  }
+  return "?";
+}
 
 namespace {
 
@@ -54,7 +61,9 @@ int check_schema(const json& j, const std::string& file, const char* format) {
 ViewKind kind_from(const std::string& s, const std::string& file, const std::string& where) {
   if (s == "ground") return ViewKind::kGround;
   if (s == "overhead") return ViewKind::kOverhead;
-  throw InputError(file, 0, where + ".kind", "must be 'ground' or 'overhead', got '" + s + "'");
+  if (s == "training") return ViewKind::kTraining;
+  throw InputError(file, 0, where + ".kind",
+                   "must be 'ground', 'overhead' or 'training', got '" + s + "'");
 }
 
 void check_per_camera(const std::vector<std::string>& v, std::size_t n, const std::string& file,
@@ -78,6 +87,12 @@ Dataset read_dataset_json(const json& j, const std::string& dir, const std::stri
   check_fits_in_memory(file, "grid", std::uint64_t(d.grid.cell_count()) * sizeof(float));
   d.floor_z = get<double>(j, "floor_z", file, "");
   d.rig = detail::rig_from_json(get<json>(j, "rig", file, ""), file, "rig");
+  if (j.contains("training_rig")) {
+    d.training_rig = detail::rig_from_json(j["training_rig"], file, "training_rig");
+    if (d.training_rig.size() != 1)
+      throw InputError(file, 0, "training_rig.cameras",
+                       "has " + std::to_string(d.training_rig.size()) + " cameras; needs one");
+  }
   const json views = get<json>(j, "views", file, "");
   if (!views.is_array()) throw InputError(file, 0, "views", "must be an array of views");
   std::unordered_set<std::string> ids;
@@ -96,8 +111,16 @@ Dataset read_dataset_json(const json& j, const std::string& dir, const std::stri
                                            where + ".T_world_rig");
     r.textured = get<std::vector<std::string>>(v, "textured", file, where);
     r.plain = get<std::vector<std::string>>(v, "plain", file, where);
-    check_per_camera(r.textured, d.rig.size(), file, where + ".textured");
-    check_per_camera(r.plain, d.rig.size(), file, where + ".plain");
+    if (r.kind == ViewKind::kTraining) {
+      if (d.training_rig.size() == 0)
+        throw InputError(file, 0, where + ".kind",
+                         "is 'training' but the data set has no training_rig");
+      if (r.stop < 0) throw InputError(file, 0, where + ".stop", "a training view needs its stop");
+      if (!r.textured.empty())
+        throw InputError(file, 0, where + ".textured", "a training view has no textured images");
+    }
+    check_per_camera(r.textured, d.rig_of(r).size(), file, where + ".textured");
+    check_per_camera(r.plain, d.rig_of(r).size(), file, where + ".plain");
     d.views.push_back(std::move(r));
   }
   return d;
@@ -132,14 +155,15 @@ void write_dataset(const std::string& dir, const Dataset& d) {
                      {"T_world_rig", detail::to_json(r.T_world_rig)},
                      {"textured", r.textured},
                      {"plain", r.plain}});
-  const json j = {{"format", "evgrid-dataset"},
-                  {"schema_version", kDatasetSchemaVersion},
-                  {"name", d.name},
-                  {"seed", d.seed},
-                  {"grid", detail::to_json(d.grid)},
-                  {"floor_z", d.floor_z},
-                  {"rig", detail::to_json(d.rig)},
-                  {"views", views}};
+  json j = {{"format", "evgrid-dataset"},
+            {"schema_version", kDatasetSchemaVersion},
+            {"name", d.name},
+            {"seed", d.seed},
+            {"grid", detail::to_json(d.grid)},
+            {"floor_z", d.floor_z},
+            {"rig", detail::to_json(d.rig)},
+            {"views", views}};
+  if (d.training_rig.size() > 0) j["training_rig"] = detail::to_json(d.training_rig);
   save_json(dir + "/dataset.json", j);
 }
 
@@ -149,6 +173,8 @@ DatasetTruth read_truth(const std::string& dir) {
   const int version = check_schema(j, file, "evgrid-truth");
   DatasetTruth t;
   t.rig = detail::rig_from_json(get<json>(j, "rig", file, ""), file, "rig");
+  if (j.contains("training_rig"))
+    t.training_rig = detail::rig_from_json(j["training_rig"], file, "training_rig");
   const json cams = get<json>(j, "imperfections", file, "");
   for (std::size_t i = 0; i < cams.size(); ++i) {
     const std::string where = "imperfections[" + std::to_string(i) + "]";
@@ -183,9 +209,12 @@ DatasetTruth read_truth(const std::string& dir) {
     v.depth = get<std::vector<std::string>>(views[i], "depth", file, where);
     v.material = get<std::vector<std::string>>(views[i], "material", file, where);
     if (version >= 2) v.instance = get<std::vector<std::string>>(views[i], "instance", file, where);
-    check_per_camera(v.depth, t.rig.size(), file, where + ".depth");
-    check_per_camera(v.material, t.rig.size(), file, where + ".material");
-    check_per_camera(v.instance, t.rig.size(), file, where + ".instance");
+    // A training view has the training camera's one image of each kind.
+    const std::size_t n =
+        t.training_rig.size() > 0 && v.depth.size() == 1 ? 1 : t.rig.size();
+    check_per_camera(v.depth, n, file, where + ".depth");
+    check_per_camera(v.material, n, file, where + ".material");
+    check_per_camera(v.instance, n, file, where + ".instance");
     t.views.push_back(std::move(v));
   }
   t.occupancy = get<std::string>(j, "occupancy", file, "");
@@ -207,7 +236,7 @@ void write_truth(const std::string& dir, const DatasetTruth& t) {
                      {"depth", v.depth},
                      {"material", v.material},
                      {"instance", v.instance}});
-  const json j = {{"format", "evgrid-truth"},
+  json j = {{"format", "evgrid-truth"},
                   {"schema_version", kDatasetSchemaVersion},
                   {"rig", detail::to_json(t.rig)},
                   {"imperfections", cams},
@@ -224,6 +253,7 @@ void write_truth(const std::string& dir, const DatasetTruth& t) {
                   {"views", views},
                   {"occupancy", t.occupancy},
                   {"albedo", t.albedo}};
+  if (t.training_rig.size() > 0) j["training_rig"] = detail::to_json(t.training_rig);
   save_json(dir + "/truth/truth.json", j);
 }
 

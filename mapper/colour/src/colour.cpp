@@ -49,7 +49,8 @@ std::vector<Observation> observations_of(const ImageU8& image, const detail::Pix
 }
 
 bool skipped(const ColourSource& s, const ColourOptions& o) {
-  return !o.include_overhead && s.kind == io::ViewKind::kOverhead;
+  return (!o.include_overhead && s.kind == io::ViewKind::kOverhead) ||
+         (!o.include_training && s.kind == io::ViewKind::kTraining);
 }
 
 bool opaque_at(const DenseGrid<float>& g, int i, int j, int k, float thr) {

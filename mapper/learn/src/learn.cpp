@@ -92,9 +92,11 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
   lean.pixel_stride = options.pixel_stride;
   lean.opaque_above = options.thresholds.occupied;
   ColourOptions fat = lean;
-  // Unknown cells are opaque in the fat grid; overhead cameras would sit inside them.
+  // Unknown cells are opaque in the fat grid; the overhead and training cameras, which no
+  // mapping ray passes, would sit inside them.
   fat.opaque_above = std::nextafter(options.thresholds.empty, -1e30f);
   fat.include_overhead = false;
+  fat.include_training = false;
   const ColourScore upper = score_colours(project_colours(grid, data.sources, lean));
   const ColourScore lower = score_colours(project_colours(grid, data.sources, fat));
   const auto coloured = std::chrono::steady_clock::now();

@@ -270,5 +270,59 @@ TEST(ColourSources, PlainImagesAreColourCorrectedByTheDataSetsGammas) {
   EXPECT_EQ(corrected[1].image.data[128], 75);
 }
 
+// The training views of the chosen ground views' stops come along, painted through the
+// training camera's mount and with cam0's colour correction (it shares cam0's response).
+TEST(ColourSources, TrainingViewsOfTheChosenStopsComeWithTheTrainingCamera) {
+  test::TempDir dir;
+  io::Dataset ds;
+  ds.root = dir.path();
+  ds.rig = make_equilateral_rig({});
+  RigCamera train;
+  train.name = "train";
+  train.model = CameraModel::ideal(64, 48, 1.5);
+  train.T_rig_camera = make_pose(Vec3(0, 0, 0.9), 0.0, 0.5);
+  ds.training_rig.cameras = {train};
+  ImageU8 rig_image(640, 480, 3), train_image(64, 48, 3);
+  for (std::size_t i = 0; i < train_image.data.size(); ++i)
+    train_image.data[i] = std::uint8_t(i % 251);
+  io::write_png(ds.path("r.png"), rig_image);
+  io::write_png(ds.path("t.png"), train_image);
+  for (int stop = 0; stop < 2; ++stop) {
+    io::ViewRecord v;
+    v.id = "g" + std::to_string(stop);
+    v.stop = stop;
+    v.T_world_rig = make_pose(Vec3(stop, 0, 0.5), 0.0);
+    v.plain = {"r.png", "r.png", "r.png"};
+    ds.views.push_back(v);
+  }
+  for (int stop = 0; stop < 2; ++stop) {
+    io::ViewRecord v;
+    v.id = "t" + std::to_string(stop);
+    v.kind = io::ViewKind::kTraining;
+    v.stop = stop;
+    v.T_world_rig = ds.views[std::size_t(stop)].T_world_rig;
+    v.plain = {"t.png"};
+    ds.views.push_back(v);
+  }
+  ds.colour_gamma = {{0.7, 1.3, 2.0}, {1, 1, 1}, {1, 1, 1}};
+  ColourSourceSelection sel;
+  sel.view_ids = {"g1"};
+  const auto sources = load_colour_sources(ds, sel);
+  ASSERT_EQ(sources.size(), 4u);  // g1's three cameras and t1, not t0
+  const ColourSource& t = sources.back();
+  EXPECT_EQ(t.view_id, "t1");
+  EXPECT_EQ(t.kind, io::ViewKind::kTraining);
+  EXPECT_EQ(t.camera.width, 64);
+  EXPECT_TRUE(t.T_world_camera.isApprox(ds.views[1].T_world_rig * train.T_rig_camera, 1e-12));
+  ImageU8 expected = train_image;
+  correct_colour(expected, ds.colour_gamma[0]);
+  EXPECT_EQ(t.image.data, expected.data);
+  sel.include_training = false;
+  EXPECT_EQ(load_colour_sources(ds, sel).size(), 3u);
+  sel.include_training = true;
+  sel.view_ids.clear();  // every view: both training views
+  EXPECT_EQ(load_colour_sources(ds, sel).size(), 8u);
+}
+
 }  // namespace
 }  // namespace evg::mapper

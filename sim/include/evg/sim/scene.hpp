@@ -72,6 +72,20 @@ struct ImperfectionParams {
   void validate() const;  ///< throws evg::InputError (file "imperfections")
 };
 
+/// The Moravec report's fourth "training" camera: one camera mounted high on the robot,
+/// looking down and forward, that images every stop for learning (never for mapping).
+struct TrainingCameraParams {
+  Vec3 position{0.0, 0.0, 0.9};  ///< mount in the rig body frame (x forward, z up) [m]
+  double yaw_rad = 0.0;          ///< mount heading relative to the rig [rad]
+  double pitch_rad = 0.5235987756;  ///< downward tilt (positive looks down) [rad] (30 degrees)
+  int width = 640;                  ///< [px]
+  int height = 480;                 ///< [px]
+  double hfov_rad = 1.5707963268;   ///< horizontal field of view [rad] (90 degrees)
+  void validate() const;            ///< throws evg::InputError (file "training_camera")
+  /// The camera, named "train": ideal pinhole (no distortion), optical frame on the mount.
+  [[nodiscard]] RigCamera camera() const;
+};
+
 struct Scene {
   std::string name;
   std::string path;  ///< file it came from
@@ -82,6 +96,8 @@ struct Scene {
   ProjectorParams projector;
   TraverseParams traverse;
   std::vector<Pose> overhead;  ///< T_world_rig of each overhead (training) triplet
+  /// When present, one training view per stop (evg::sim::add_training_views).
+  std::optional<TrainingCameraParams> training_camera;
   ImperfectionParams imperfections;
   /// The robot that carries the rig; when present, simulate refuses a traverse along which
   /// its body hits the world (evg/sim/robot_check.hpp).

@@ -28,4 +28,8 @@ struct PlannedView {
 [[nodiscard]] std::vector<PlannedView> plan_views(const TraverseParams& traverse, double floor_z,
                                                   const std::vector<Pose>& T_world_rig_overhead);
 
+/// Appends one training view per stop (after every other view, so the others keep their ids):
+/// the pose of the stop's first ground view, which the training camera rides on.
+void add_training_views(std::vector<PlannedView>& views);
+
 }  // namespace evg::sim

@@ -12,11 +12,14 @@
 
 namespace evg::io {
 
-/// Written: 2 (truth with instance images). Read: 1 and 2 (docs/dataset.md, "Versions").
-inline constexpr int kDatasetSchemaVersion = 2;
+/// Written: 3 (training views). Read: 1 to 3 (docs/dataset.md, "Versions").
+inline constexpr int kDatasetSchemaVersion = 3;
 inline constexpr int kOldestDatasetSchemaVersion = 1;
 
-enum class ViewKind { kGround, kOverhead };
+/// kGround: a stop's rig view, used for mapping. kOverhead: a fixed-mount triplet, for
+/// learning only. kTraining: the Moravec report's fourth "training" camera, mounted high on the
+/// robot and looking down and forward, one view per stop, for learning only.
+enum class ViewKind { kGround, kOverhead, kTraining };
 const char* to_string(ViewKind k);
 
 struct ViewRecord {
@@ -24,7 +27,9 @@ struct ViewRecord {
   ViewKind kind = ViewKind::kGround;
   int stop = -1;                        ///< traverse stop, -1 for overhead views
   double heading_rad = 0.0;             ///< nominal compass heading (yaw) [rad]
-  Pose T_world_rig = Pose::Identity();  ///< reported pose (with pose noise, if any)
+  /// Reported pose (with pose noise, if any). A training view's is its stop's first heading's:
+  /// the training camera rides the rig, T_world_camera = T_world_rig * training_rig's mount.
+  Pose T_world_rig = Pose::Identity();
   std::vector<std::string> textured;    ///< per camera, relative path; empty if not rendered
   std::vector<std::string> plain;       ///< per camera, relative path
 };
@@ -37,6 +42,7 @@ struct Dataset {
   GridSpec grid;         ///< the map volume the data set was made for
   double floor_z = 0.0;  ///< floor height in the world [m] (height bands start here)
   Rig rig;               ///< calibration as reported (with residual error)
+  Rig training_rig;      ///< the training camera (one), as calibrated; empty: none
   std::vector<ViewRecord> views;
   /// Per rig camera, its colour response relative to the reference camera, which the mapper's
   /// image readers correct (set from a calibration file, docs/calibration.md; not stored in
@@ -44,6 +50,10 @@ struct Dataset {
   std::vector<Vec3> colour_gamma;
 
   std::string path(const std::string& relative) const { return root + "/" + relative; }
+  /// The cameras that took a view's images: the training camera for a training view.
+  const Rig& rig_of(const ViewRecord& v) const {
+    return v.kind == ViewKind::kTraining ? training_rig : rig;
+  }
 };
 
 /// Per-camera imperfections the simulator applied (truth only).
@@ -79,6 +89,7 @@ struct TruthView {
 
 struct DatasetTruth {
   Rig rig;                                   ///< the true calibration
+  Rig training_rig;                          ///< the training camera's (exactly as reported)
   std::vector<CameraImperfections> cameras;  ///< per rig camera
   double calibration_residual_px = 0.0;      ///< stated max residual of the reported calibration
   PoseNoise pose_noise;

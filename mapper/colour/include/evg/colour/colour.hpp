@@ -34,6 +34,8 @@ struct ColourSource {
 struct ColourSourceSelection {
   std::vector<std::string> view_ids;  ///< ground views to use; empty: all of them
   bool include_overhead = true;       ///< also load the overhead views
+  /// Also load the training views (docs/dataset.md) of the chosen ground views' stops.
+  bool include_training = true;
 };
 
 /// Reads the plain images of the selected views, colour-corrected by the data set's
@@ -49,6 +51,7 @@ struct ColourOptions {
   double near_m = 0.02;                 ///< cells nearer a camera than this are not painted [m]
   double max_range_m = 30.0;            ///< cells farther than this are not painted [m]
   bool include_overhead = true;         ///< paint from the overhead sources too
+  bool include_training = true;         ///< paint from the training-camera sources too
   void validate() const;                ///< throws evg::InputError naming the field
 };
 

@@ -52,13 +52,13 @@ struct LearnData {
   GridSpec spec;
   Rig rig;
   std::vector<ViewRanges> ranges;     ///< stereo of the learning views (model-independent)
-  std::vector<ColourSource> sources;  ///< plain images: the learning views and the overheads
+  std::vector<ColourSource> sources;  ///< plain images: learning views, overheads, training camera
 };
 
 /// The criterion's parts for one model.
 struct Criterion {
   double score = 0;             ///< what is minimised [grey^2]
-  double upper_variance = 0;    ///< lean grid, ground + overhead images [grey^2]
+  double upper_variance = 0;    ///< lean grid, ground + overhead + training images [grey^2]
   double lower_variance = 0;    ///< fat grid, ground images [grey^2]
   double unknown_fraction = 0;  ///< touched cells (evidence != 0) left between the thresholds
   double miss_fraction = 0;     ///< mean over both grids of rays that met no cell
