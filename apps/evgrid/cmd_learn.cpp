@@ -130,7 +130,7 @@ void run_learn(const LearnArgs& a) {
   const io::Dataset ds =
       read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const std::vector<std::size_t> views =
-      a.views.empty() ? mapper::ground_views(ds) : mapper::parse_view_list(ds, a.views);
+      a.views.empty() ? mapper::ground_views(ds) : mapper::parse_ground_view_list(ds, a.views);
   const mapper::SensorModel start =
       a.start_model.empty() ? mapper::SensorModel{} : mapper::load_sensor_model(a.start_model);
   mapper::LearnData data;

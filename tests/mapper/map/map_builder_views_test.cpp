@@ -191,6 +191,32 @@ TEST(MapBuilderViews, ViewListsParseIndicesRangesAndIds) {
   EXPECT_THROW((void)parse_view_list(d, ""), InputError);
 }
 
+// Stereo, map and learn range only ground views: a training or overhead view is named.
+TEST(MapBuilderViews, AGroundViewListRefusesTrainingAndOverheadViewsNamingThem) {
+  io::Dataset d;
+  const io::ViewKind kinds[] = {io::ViewKind::kGround, io::ViewKind::kGround,
+                                io::ViewKind::kOverhead, io::ViewKind::kTraining};
+  for (int i = 0; i < 4; ++i) {
+    io::ViewRecord v;
+    v.id = "v00" + std::to_string(i);
+    v.kind = kinds[i];
+    d.views.push_back(v);
+  }
+  EXPECT_EQ(parse_ground_view_list(d, "0-1"), (std::vector<std::size_t>{0, 1}));
+  for (const char* list : {"0,v002", "v003", "1-3"}) {
+    try {
+      (void)parse_ground_view_list(d, list);
+      FAIL() << list << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), "--views");
+      const std::string what = e.what();
+      EXPECT_TRUE(what.find("v002 is an overhead view") != std::string::npos ||
+                  what.find("v003 is a training view") != std::string::npos)
+          << what;
+    }
+  }
+}
+
 TEST(MapBuilderViews, BuildMapRejectsMissingViews) {
   io::Dataset d;
   d.grid = wall_grid();

@@ -82,4 +82,10 @@ MapStats add_view_evidence(DenseGrid<float>& grid, const ViewRanges& view, const
                                                        const std::string& list,
                                                        const std::string& key = "--views");
 
+/// parse_view_list() for commands that range views (stereo, map, learn): an overhead or
+/// training view, which has no textured images, is refused naming it and its kind.
+[[nodiscard]] std::vector<std::size_t> parse_ground_view_list(const io::Dataset& dataset,
+                                                              const std::string& list,
+                                                              const std::string& key = "--views");
+
 }  // namespace evg::mapper
