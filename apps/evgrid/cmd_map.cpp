@@ -198,8 +198,9 @@ void run_map_checked(const MapArgs& a) {
   mapper::MapOptions options;
   options.prior_probe = on_off(a.prior_probe, "--prior-probe");
   options.consistency_pass = on_off(a.consistency, "--consistency");
-  const std::vector<std::size_t> views =
-      a.views.empty() ? mapper::ground_views(dataset) : mapper::parse_ground_view_list(dataset, a.views);
+  const std::vector<std::size_t> views = a.views.empty()
+                                             ? mapper::ground_views(dataset)
+                                             : mapper::parse_ground_view_list(dataset, a.views);
   if (views.empty())
     throw InputError(a.dataset_dir, 0, "views", "the data set has no ground views");
   std::fprintf(stderr, "mapping %zu views of %s into %dx%dx%d cells, Prior Probe %s\n",

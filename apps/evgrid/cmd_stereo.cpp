@@ -72,8 +72,9 @@ void run_stereo(const StereoArgs& a) {
   const io::Dataset dataset =
       read_dataset_calibrated(a.dataset_dir, a.calibration, !a.no_colour_correction);
   const mapper::StereoParams params = params_from(a);
-  const std::vector<std::size_t> views =
-      a.views.empty() ? mapper::ground_views(dataset) : mapper::parse_ground_view_list(dataset, a.views);
+  const std::vector<std::size_t> views = a.views.empty()
+                                             ? mapper::ground_views(dataset)
+                                             : mapper::parse_ground_view_list(dataset, a.views);
   if (views.empty()) throw InputError(a.dataset_dir, 0, "views", "no views to range");
   const mapper::StereoRanger ranger(dataset.rig, params);
   if (!a.sectors_png.empty()) write_sector_picture(ranger, dataset, views.front(), a.sectors_png);

@@ -121,9 +121,9 @@ std::vector<Pose> reported_poses(const std::vector<PlannedView>& views, const io
   validate_pose_noise(n);
   std::vector<Pose> reported;
   reported.reserve(views.size());
-  Vec3 drift_t = Vec3::Zero();  // accumulated world-frame position error [m]
-  double drift_yaw = 0.0;       // accumulated heading error [rad]
-  int drift_stop = 0;           // the stop the accumulated error belongs to
+  Vec3 drift_t = Vec3::Zero();             // accumulated world-frame position error [m]
+  double drift_yaw = 0.0;                  // accumulated heading error [rad]
+  int drift_stop = 0;                      // the stop the accumulated error belongs to
   std::vector<std::size_t> first_of_stop;  // index of each stop's first ground view
   for (std::size_t i = 0; i < views.size(); ++i) {
     const PlannedView& v = views[i];

@@ -33,9 +33,9 @@ void TraverseParams::validate() const {
     for (std::size_t i = 0; i < waypoints.size(); ++i) {
       require(waypoints[i].allFinite(), "traverse", "waypoints", "must be finite");
       if (i > 0 && (waypoints[i] - waypoints[i - 1]).norm() < 1e-6)
-        throw InputError("traverse", 0, "waypoints",
-                         "points " + std::to_string(i - 1) + " and " + std::to_string(i) +
-                             " coincide");
+        throw InputError(
+            "traverse", 0, "waypoints",
+            "points " + std::to_string(i - 1) + " and " + std::to_string(i) + " coincide");
     }
     require(spacing_m > 0.0, "traverse", "spacing_m", "must be positive along waypoints");
   }

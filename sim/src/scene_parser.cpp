@@ -120,10 +120,10 @@ TraverseParams parse_traverse(const MapReader& r) {
   t.direction_rad = r.angle_deg("direction_deg", t.direction_rad);
   t.spacing_m = r.number("spacing_m", t.spacing_m);
   // Along waypoints, the stops that fit unless the file asks for fewer.
-  const int fit = t.kind == TraverseParams::Kind::kWaypoints
-                      ? int(std::min<std::size_t>(stops_along(t.waypoints, t.spacing_m).size(),
-                                                  100000))
-                      : t.stops;
+  const int fit =
+      t.kind == TraverseParams::Kind::kWaypoints
+          ? int(std::min<std::size_t>(stops_along(t.waypoints, t.spacing_m).size(), 100000))
+          : t.stops;
   t.stops = r.integer("stops", fit);
   t.headings = r.integer("headings", t.headings);
   t.rig_height_m = r.number("rig_height_m", t.rig_height_m);

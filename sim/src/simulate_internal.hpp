@@ -17,7 +17,7 @@ namespace evg::sim::simulate_detail {
 struct RunPlan {
   const Scene* scene = nullptr;
   SimulateOptions options;
-  TrueCameras cameras;              ///< what renders the images
+  TrueCameras cameras;  ///< what renders the images
   /// The training camera (none: empty rig): calibrated exactly, with cam0's colour response,
   /// noise and blur, so that its colours agree with the rig's reference camera.
   TrueCameras training;

@@ -61,17 +61,16 @@ std::vector<Stop> plan_stops(const TraverseParams& t, double floor_z) {
       const Vec3 along(std::cos(t.direction_rad), std::sin(t.direction_rad), 0.0);
       const Vec3 first(t.start.x(), t.start.y(), z);
       for (int s = 0; s < t.stops; ++s)
-        stops.push_back({make_pose(first + along * (s * t.spacing_m), t.direction_rad),
-                         t.direction_rad});
+        stops.push_back(
+            {make_pose(first + along * (s * t.spacing_m), t.direction_rad), t.direction_rad});
       break;
     }
     case TraverseParams::Kind::kWaypoints: {
       const std::vector<PathStop> path = stops_along(t.waypoints, t.spacing_m);
       for (int s = 0; s < t.stops && s < int(path.size()); ++s) {
-        const double yaw = t.facing == TraverseParams::Facing::kPath ? path[s].yaw_rad
-                                                                      : t.direction_rad;
-        stops.push_back(
-            {make_pose(Vec3(path[s].position.x(), path[s].position.y(), z), yaw), yaw});
+        const double yaw =
+            t.facing == TraverseParams::Facing::kPath ? path[s].yaw_rad : t.direction_rad;
+        stops.push_back({make_pose(Vec3(path[s].position.x(), path[s].position.y(), z), yaw), yaw});
       }
       break;
     }

@@ -89,8 +89,8 @@ TEST(DatasetIo, ATrainingViewRoundTripsWithItsOneCamera) {
   ASSERT_EQ(r.training_rig.size(), 1u);
   EXPECT_EQ(r.training_rig.cameras[0].name, "train");
   EXPECT_EQ(r.training_rig.cameras[0].model.width, 320);
-  EXPECT_TRUE(r.training_rig.cameras[0].T_rig_camera.isApprox(d.training_rig.cameras[0].T_rig_camera,
-                                                               1e-12));
+  EXPECT_TRUE(r.training_rig.cameras[0].T_rig_camera.isApprox(
+      d.training_rig.cameras[0].T_rig_camera, 1e-12));
   ASSERT_EQ(r.views.size(), 3u);
   EXPECT_EQ(r.views[2].kind, ViewKind::kTraining);
   EXPECT_EQ(r.views[2].stop, 0);

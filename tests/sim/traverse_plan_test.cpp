@@ -1,10 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "evg/sim/pose_noise.hpp"
-
 #include <cmath>
 
 #include "evg/core/error.hpp"
+#include "evg/sim/pose_noise.hpp"
 #include "evg/sim/traverse.hpp"
 
 namespace evg::sim {

@@ -14,9 +14,12 @@ using detail::json;
 
 const char* to_string(ViewKind k) {
   switch (k) {
-    case ViewKind::kGround: return "ground";
-    case ViewKind::kOverhead: return "overhead";
-    case ViewKind::kTraining: return "training";
+    case ViewKind::kGround:
+      return "ground";
+    case ViewKind::kOverhead:
+      return "overhead";
+    case ViewKind::kTraining:
+      return "training";
   }
   return "?";
 }
@@ -210,8 +213,7 @@ DatasetTruth read_truth(const std::string& dir) {
     v.material = get<std::vector<std::string>>(views[i], "material", file, where);
     if (version >= 2) v.instance = get<std::vector<std::string>>(views[i], "instance", file, where);
     // A training view has the training camera's one image of each kind.
-    const std::size_t n =
-        t.training_rig.size() > 0 && v.depth.size() == 1 ? 1 : t.rig.size();
+    const std::size_t n = t.training_rig.size() > 0 && v.depth.size() == 1 ? 1 : t.rig.size();
     check_per_camera(v.depth, n, file, where + ".depth");
     check_per_camera(v.material, n, file, where + ".material");
     check_per_camera(v.instance, n, file, where + ".instance");
@@ -237,22 +239,22 @@ void write_truth(const std::string& dir, const DatasetTruth& t) {
                      {"material", v.material},
                      {"instance", v.instance}});
   json j = {{"format", "evgrid-truth"},
-                  {"schema_version", kDatasetSchemaVersion},
-                  {"rig", detail::to_json(t.rig)},
-                  {"imperfections", cams},
-                  {"calibration_residual_px", t.calibration_residual_px},
-                  {"pose_noise",
-                   {{"jitter_m", t.pose_noise.jitter_m},
-                    {"jitter_rad", t.pose_noise.jitter_rad},
-                    {"drift_m_per_stop", t.pose_noise.drift_m_per_stop},
-                    {"drift_rad_per_stop", t.pose_noise.drift_rad_per_stop},
-                    {"stop_m", t.pose_noise.stop_m},
-                    {"stop_rad", t.pose_noise.stop_rad}}},
-                  {"material_names", t.material_names},
-                  {"instance_names", t.instance_names},
-                  {"views", views},
-                  {"occupancy", t.occupancy},
-                  {"albedo", t.albedo}};
+            {"schema_version", kDatasetSchemaVersion},
+            {"rig", detail::to_json(t.rig)},
+            {"imperfections", cams},
+            {"calibration_residual_px", t.calibration_residual_px},
+            {"pose_noise",
+             {{"jitter_m", t.pose_noise.jitter_m},
+              {"jitter_rad", t.pose_noise.jitter_rad},
+              {"drift_m_per_stop", t.pose_noise.drift_m_per_stop},
+              {"drift_rad_per_stop", t.pose_noise.drift_rad_per_stop},
+              {"stop_m", t.pose_noise.stop_m},
+              {"stop_rad", t.pose_noise.stop_rad}}},
+            {"material_names", t.material_names},
+            {"instance_names", t.instance_names},
+            {"views", views},
+            {"occupancy", t.occupancy},
+            {"albedo", t.albedo}};
   if (t.training_rig.size() > 0) j["training_rig"] = detail::to_json(t.training_rig);
   save_json(dir + "/truth/truth.json", j);
 }

@@ -265,15 +265,16 @@ std::vector<std::size_t> parse_view_list(const io::Dataset& dataset, const std::
   return out;
 }
 
-std::vector<std::size_t> parse_ground_view_list(const io::Dataset& dataset,
-                                                const std::string& list, const std::string& key) {
+std::vector<std::size_t> parse_ground_view_list(const io::Dataset& dataset, const std::string& list,
+                                                const std::string& key) {
   std::vector<std::size_t> views = parse_view_list(dataset, list, key);
   for (std::size_t v : views)
     if (dataset.views[v].kind != io::ViewKind::kGround)
       throw InputError("", 0, key,
                        "view " + dataset.views[v].id + " is " +
                            (dataset.views[v].kind == io::ViewKind::kOverhead ? "an " : "a ") +
-                           to_string(dataset.views[v].kind) + " view; only ground views are ranged");
+                           to_string(dataset.views[v].kind) +
+                           " view; only ground views are ranged");
   return views;
 }
 

@@ -75,8 +75,8 @@ struct ImperfectionParams {
 /// The Moravec report's fourth "training" camera: one camera mounted high on the robot,
 /// looking down and forward, that images every stop for learning (never for mapping).
 struct TrainingCameraParams {
-  Vec3 position{0.0, 0.0, 0.9};  ///< mount in the rig body frame (x forward, z up) [m]
-  double yaw_rad = 0.0;          ///< mount heading relative to the rig [rad]
+  Vec3 position{0.0, 0.0, 0.9};     ///< mount in the rig body frame (x forward, z up) [m]
+  double yaw_rad = 0.0;             ///< mount heading relative to the rig [rad]
   double pitch_rad = 0.5235987756;  ///< downward tilt (positive looks down) [rad] (30 degrees)
   int width = 640;                  ///< [px]
   int height = 480;                 ///< [px]

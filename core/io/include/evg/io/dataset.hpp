@@ -25,13 +25,13 @@ const char* to_string(ViewKind k);
 struct ViewRecord {
   std::string id;  ///< "v000", unique
   ViewKind kind = ViewKind::kGround;
-  int stop = -1;                        ///< traverse stop, -1 for overhead views
-  double heading_rad = 0.0;             ///< nominal compass heading (yaw) [rad]
+  int stop = -1;             ///< traverse stop, -1 for overhead views
+  double heading_rad = 0.0;  ///< nominal compass heading (yaw) [rad]
   /// Reported pose (with pose noise, if any). A training view's is its stop's first heading's:
   /// the training camera rides the rig, T_world_camera = T_world_rig * training_rig's mount.
   Pose T_world_rig = Pose::Identity();
-  std::vector<std::string> textured;    ///< per camera, relative path; empty if not rendered
-  std::vector<std::string> plain;       ///< per camera, relative path
+  std::vector<std::string> textured;  ///< per camera, relative path; empty if not rendered
+  std::vector<std::string> plain;     ///< per camera, relative path
 };
 
 struct Dataset {
