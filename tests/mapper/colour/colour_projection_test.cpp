@@ -125,6 +125,24 @@ TEST(ColourProjection, WallCellsReceiveTheirOwnColourFromBothViews) {
   EXPECT_GT(s.hit_fraction, 0.5);
 }
 
+// Learning's fat grid paints from the ground views only: include_training (and
+// include_overhead) leave those sources out of the paint and of the sampled rays.
+TEST(ColourProjection, LearningOnlySourcesAreLeftOutWhenAsked) {
+  const DenseGrid<float> g = wall_grid();
+  std::vector<ColourSource> sources = two_views();
+  const CellColours ground_only = project_colours(g, {sources[0]}, ColourOptions{});
+  sources[1].kind = io::ViewKind::kTraining;
+  const CellColours with = project_colours(g, sources, ColourOptions{});
+  ColourOptions no_training;
+  no_training.include_training = false;
+  const CellColours without = project_colours(g, sources, no_training);
+  EXPECT_GT(with.rays, ground_only.rays);
+  EXPECT_EQ(without.rays, ground_only.rays);
+  EXPECT_EQ(without.rays_hit, ground_only.rays_hit);
+  EXPECT_GT(score_colours(with).cells_scored, 200u);   // two images paint the wall
+  EXPECT_EQ(score_colours(without).cells_scored, 0u);  // one image: no variance yet
+}
+
 TEST(ColourProjection, SpuriousCellsInFrontOfTheWallRaiseTheVariance) {
   DenseGrid<float> g = wall_grid();
   const double clean =
