@@ -28,7 +28,7 @@ struct LearnArgs {
       params;
   std::string algorithm = "bobyqa";
   int max_evals = 80, stride = 2;
-  double unknown_penalty = 200.0, miss_penalty = 200.0;
+  double unknown_penalty = 200.0, miss_penalty = 200.0, prediction_weight = 0.0;
   bool resume = false, no_overhead = false, no_training_camera = false, no_prior_probe = false;
 };
 
@@ -93,6 +93,7 @@ mapper::LearnOptions learn_options(const LearnArgs& a) {
   o.pixel_stride = a.stride;
   o.unknown_penalty = a.unknown_penalty;
   o.miss_penalty = a.miss_penalty;
+  o.prediction_weight = a.prediction_weight;
   o.prior_probe = !a.no_prior_probe;
   o.validate();
   return o;
@@ -101,12 +102,25 @@ mapper::LearnOptions learn_options(const LearnArgs& a) {
 void print_evaluation(const mapper::LearnEvaluation& e, std::size_t i, bool resumed, int max,
                       double best) {
   const mapper::Criterion& c = e.criterion;
+  char prediction[96] = "";
+  if (c.predicted_fraction > 0)
+    std::snprintf(prediction, sizeof prediction, ", predicted %.1f%% at %.1f grey^2",
+                  100 * c.predicted_fraction, c.prediction_error);
   std::fprintf(stderr,
                "eval %3zu/%d  score %8.2f  best %8.2f  (lean %.1f, fat %.1f grey^2, unknown "
-               "%.1f%%, miss %.1f%%)  %.1f s (map %.1f, colour %.1f)%s\n",
+               "%.1f%%, miss %.1f%%%s)  %.1f s (map %.1f, colour %.1f)%s\n",
                i + 1, max, c.score, best, c.upper_variance, c.lower_variance,
-               100 * c.unknown_fraction, 100 * c.miss_fraction, c.seconds, c.map_seconds,
-               c.colour_seconds, resumed ? "  [resumed]" : "");
+               100 * c.unknown_fraction, 100 * c.miss_fraction, prediction, c.seconds,
+               c.map_seconds, c.colour_seconds, resumed ? "  [resumed]" : "");
+}
+
+/// Whether some training view belongs to a stop of the learning views.
+bool has_training_view(const io::Dataset& ds, const std::vector<std::size_t>& views) {
+  return std::any_of(ds.views.begin(), ds.views.end(), [&](const io::ViewRecord& t) {
+    return t.kind == io::ViewKind::kTraining &&
+           std::any_of(views.begin(), views.end(),
+                       [&](std::size_t v) { return ds.views[v].stop == t.stop; });
+  });
 }
 
 /// An option's path, or its default beside OUT.
@@ -133,6 +147,10 @@ void run_learn(const LearnArgs& a) {
       a.views.empty() ? mapper::ground_views(ds) : mapper::parse_ground_view_list(ds, a.views);
   const mapper::SensorModel start =
       a.start_model.empty() ? mapper::SensorModel{} : mapper::load_sensor_model(a.start_model);
+  if (options.prediction_weight > 0 && (a.no_training_camera || !has_training_view(ds, views)))
+    throw InputError(a.dataset_dir, 0, "--prediction-weight",
+                     "needs the training camera's views of the learning stops (simulate "
+                     "--training-camera; not with --no-training-camera)");
   mapper::LearnData data;
   data.spec = ds.grid;
   data.rig = ds.rig;
@@ -189,6 +207,8 @@ void setup(CLI::App& sub) {
   sub.add_option("--stride", a->stride, "colour from every n-th pixel");
   sub.add_option("--unknown-penalty", a->unknown_penalty, "grey^2 per fraction unknown");
   sub.add_option("--miss-penalty", a->miss_penalty, "grey^2 per fraction of rays missing");
+  sub.add_option("--prediction-weight", a->prediction_weight,
+                 "weight of predicting the training camera's images from the others (0: off)");
   sub.add_flag("--no-overhead", a->no_overhead, "leave the overhead views out");
   sub.add_flag("--no-training-camera", a->no_training_camera,
                "leave the training camera's views out (docs/dataset.md)");

@@ -6,6 +6,7 @@
 #include "colour_detail.hpp"
 #include "evg/colour/colour.hpp"
 #include "evg/colour/colour_bricks.hpp"
+#include "evg/core/error.hpp"
 
 namespace evg::mapper {
 namespace {
@@ -65,6 +66,56 @@ CellColours project_colours(const DenseGrid<float>& log_odds,
       },
       out, progress);
   return out;
+}
+
+ImagePrediction predict_images(const DenseGrid<float>& log_odds, const CellColours& colours,
+                               const std::vector<ColourSource>& sources,
+                               const ColourOptions& options) {
+  options.validate();
+  detail::check_sources(sources);
+  if (!(colours.spec == log_odds.spec()))
+    throw ShapeError("predict_images: the colours belong to another grid");
+  const OpaqueBricks bricks(log_odds, options.opaque_above);
+  const detail::CellSlots slots(colours.spec, colours.cells);
+  const CameraRays camera_rays(sources, options.pixel_stride);
+  struct PerImage {
+    double error = 0;  // sum over predicted pixels [grey^2]
+    std::size_t pixels = 0, predicted = 0;
+  };
+  std::vector<PerImage> per_image(sources.size());
+  tbb::parallel_for(std::size_t(0), sources.size(), [&](std::size_t s) {
+    const ColourSource& src = sources[s];
+    const Pose& T = src.T_world_camera;
+    const std::vector<Vec3>& rays = camera_rays.rays[camera_rays.model_of[s]];
+    const detail::PixelSamples samples(src.camera, options.pixel_stride);
+    PerImage& out = per_image[s];
+    out.pixels = rays.size();
+    for (std::size_t n = 0; n < rays.size(); ++n) {
+      const std::int64_t hit = bricks.first_opaque(T.translation(), T.linear() * rays[n],
+                                                   options.near_m, options.max_range_m);
+      if (hit < 0) continue;
+      const std::int32_t slot = slots(std::uint32_t(hit));
+      if (slot < 0 || colours.stats[std::size_t(slot)].count == 0) continue;
+      const CellColourStats& cell = colours.stats[std::size_t(slot)];
+      const std::uint8_t* px = &src.image.at(samples.u(n), samples.v(n));
+      double e = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double d = 255.0 * double(cell.mean[c]) - double(px[src.image.channels == 3 ? c : 0]);
+        e += d * d;
+      }
+      out.error += e / 3.0;
+      ++out.predicted;
+    }
+  });
+  ImagePrediction p;  // summed in image order: the same bytes for any thread count
+  double error = 0;
+  for (const PerImage& i : per_image) {
+    error += i.error;
+    p.pixels += i.pixels;
+    p.predicted += i.predicted;
+  }
+  p.mean_error_grey2 = p.predicted ? error / double(p.predicted) : 0.0;
+  return p;
 }
 
 }  // namespace evg::mapper

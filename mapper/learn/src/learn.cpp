@@ -78,6 +78,8 @@ void LearnOptions::validate() const {
   if (!(unknown_penalty >= 0)) throw InputError("", 0, "unknown_penalty", "must be >= 0");
   if (!(miss_penalty >= 0)) throw InputError("", 0, "miss_penalty", "must be >= 0");
   if (pixel_stride < 1) throw InputError("", 0, "pixel_stride", "must be at least 1");
+  if (!(prediction_weight >= 0 && prediction_weight <= 100))
+    throw InputError("", 0, "prediction_weight", "must be in [0, 100]");
 }
 
 Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
@@ -97,16 +99,35 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
   fat.opaque_above = std::nextafter(options.thresholds.empty, -1e30f);
   fat.include_overhead = false;
   fat.include_training = false;
-  const ColourScore upper = score_colours(project_colours(grid, data.sources, lean));
+  // Prediction holds the training images out of the lean grid's paint: they judge it.
+  const bool predict = options.prediction_weight > 0;
+  if (predict) lean.include_training = false;
+  const CellColours lean_colours = project_colours(grid, data.sources, lean);
+  const ColourScore upper = score_colours(lean_colours);
   const ColourScore lower = score_colours(project_colours(grid, data.sources, fat));
-  const auto coloured = std::chrono::steady_clock::now();
   Criterion c;
+  double prediction_term = 0;
+  if (predict) {
+    std::vector<ColourSource> training;
+    for (const ColourSource& s : data.sources)
+      if (s.kind == io::ViewKind::kTraining) training.push_back(s);
+    if (training.empty())
+      throw InputError("", 0, "prediction_weight", "needs training-camera images to predict");
+    const ImagePrediction p = predict_images(grid, lean_colours, training, lean);
+    c.prediction_error = p.mean_error_grey2;
+    c.predicted_fraction = p.predicted_fraction();
+    // An unpredicted pixel (no cell, or one no other image painted) costs what a miss does.
+    prediction_term = c.predicted_fraction * c.prediction_error +
+                      (1 - c.predicted_fraction) * options.miss_penalty;
+  }
+  const auto coloured = std::chrono::steady_clock::now();
   c.upper_variance = upper.mean_variance;
   c.lower_variance = lower.mean_variance;
   c.unknown_fraction = unknown_fraction(grid, options.thresholds);
   c.miss_fraction = 1.0 - 0.5 * (upper.hit_fraction + lower.hit_fraction);
   c.score = 0.5 * (c.upper_variance + c.lower_variance) +
-            options.unknown_penalty * c.unknown_fraction + options.miss_penalty * c.miss_fraction;
+            options.unknown_penalty * c.unknown_fraction + options.miss_penalty * c.miss_fraction +
+            options.prediction_weight * prediction_term;
   using Seconds = std::chrono::duration<double>;
   c.seconds = Seconds(std::chrono::steady_clock::now() - start).count();
   c.map_seconds = Seconds(mapped - start).count();

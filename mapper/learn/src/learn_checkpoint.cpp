@@ -18,6 +18,8 @@ nlohmann::json criterion_json(const Criterion& c) {
           {"lower_variance", c.lower_variance},
           {"unknown_fraction", c.unknown_fraction},
           {"miss_fraction", c.miss_fraction},
+          {"prediction_error", c.prediction_error},
+          {"predicted_fraction", c.predicted_fraction},
           {"seconds", c.seconds},
           {"map_seconds", c.map_seconds},
           {"colour_seconds", c.colour_seconds}};
@@ -46,6 +48,9 @@ LearnEvaluation evaluation_of(const nlohmann::json& e, std::size_t n, const std:
   c.seconds = number(e, "seconds", path);
   // Timing parts came later: optional, so earlier checkpoints still resume.
   if (e.contains("map_seconds")) c.map_seconds = number(e, "map_seconds", path);
+  if (e.contains("prediction_error")) c.prediction_error = number(e, "prediction_error", path);
+  if (e.contains("predicted_fraction"))
+    c.predicted_fraction = number(e, "predicted_fraction", path);
   if (e.contains("colour_seconds")) c.colour_seconds = number(e, "colour_seconds", path);
   return out;
 }

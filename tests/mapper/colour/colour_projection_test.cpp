@@ -143,6 +143,37 @@ TEST(ColourProjection, LearningOnlySourcesAreLeftOutWhenAsked) {
   EXPECT_EQ(score_colours(without).cells_scored, 0u);  // one image: no variance yet
 }
 
+// A grid painted from one view predicts another's pixels: exactly where the wall stands,
+// worse with spurious cells in front, not at all with the wall carved away.
+TEST(ImagePrediction, TheWallPaintedFromOneViewPredictsTheOther) {
+  const std::vector<ColourSource> views = two_views();
+  const ColourOptions o;
+  const DenseGrid<float> g = wall_grid();
+  const CellColours painted = project_colours(g, {views[0]}, o);
+  const ImagePrediction right = predict_images(g, painted, {views[1]}, o);
+  EXPECT_EQ(right.pixels, 160u * 120u);
+  EXPECT_GT(right.predicted_fraction(), 0.5);
+  EXPECT_LT(right.mean_error_grey2, 1e-6);
+
+  DenseGrid<float> spurious = wall_grid();
+  for (int k = 4; k < 16; ++k)
+    for (int j = 10; j < 30; ++j) spurious.at(CellIndex(kWallI - 8, j, k)) = 3.0f;
+  const CellColours painted_spurious = project_colours(spurious, {views[0]}, o);
+  const ImagePrediction wrong = predict_images(spurious, painted_spurious, {views[1]}, o);
+  EXPECT_GT(wrong.mean_error_grey2, 100.0);
+
+  const DenseGrid<float> carved(scene_spec(), -2.0f);
+  const ImagePrediction none =
+      predict_images(carved, project_colours(carved, {views[0]}, o), {views[1]}, o);
+  EXPECT_EQ(none.predicted, 0u);
+  EXPECT_EQ(none.predicted_fraction(), 0.0);
+
+  GridSpec other = scene_spec();
+  other.dims.x() += 1;
+  EXPECT_THROW((void)predict_images(DenseGrid<float>(other, 0.0f), painted, {views[1]}, o),
+               ShapeError);
+}
+
 TEST(ColourProjection, SpuriousCellsInFrontOfTheWallRaiseTheVariance) {
   DenseGrid<float> g = wall_grid();
   const double clean =

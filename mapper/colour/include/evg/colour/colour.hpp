@@ -101,6 +101,27 @@ struct ColourScore {
 /// The colour-variance score (the learning criterion's core).
 [[nodiscard]] ColourScore score_colours(const CellColours& colours);
 
+/// How well a coloured grid predicts images it was not painted from (the training camera's):
+/// each sampled pixel against the mean colour of the first opaque cell along its ray.
+struct ImagePrediction {
+  double mean_error_grey2 = 0.0;  ///< over predicted pixels, mean over channels of the squared
+                                  ///< difference pixel - cell mean [grey levels^2]
+  std::size_t pixels = 0;         ///< sampled pixels of the predicted images
+  std::size_t predicted = 0;      ///< of those, landing on a cell `colours` painted
+  [[nodiscard]] double predicted_fraction() const {
+    return pixels ? double(predicted) / double(pixels) : 0.0;
+  }
+};
+
+/// Predicts every image of `sources` from `colours` (painted from other images of the same
+/// grid with the same options; project_colours): a pixel whose ray meets no opaque cell, or an
+/// unpainted one, is not predicted. Ray casting as project_colours; deterministic. Throws
+/// evg::ShapeError when `colours` belongs to another grid.
+[[nodiscard]] ImagePrediction predict_images(const DenseGrid<float>& log_odds,
+                                             const CellColours& colours,
+                                             const std::vector<ColourSource>& sources,
+                                             const ColourOptions& options);
+
 /// The painted cells as the on-disk companion (8-bit mean colour, variance [grey levels^2]).
 [[nodiscard]] io::SparseColours to_sparse_colours(const CellColours& colours);
 

@@ -42,9 +42,12 @@ struct LearnOptions {
   Thresholds thresholds;             ///< upper: the lean grid, lower: the fat grid
   double unknown_penalty = 200.0;    ///< [grey^2] per unit fraction of touched cells unknown
   double miss_penalty = 200.0;       ///< [grey^2] per unit fraction of rays meeting no cell
-  int pixel_stride = 2;              ///< colour from every n-th pixel (speed)
-  bool prior_probe = true;           ///< map with the Prior Probe (learns its scale)
-  void validate() const;             ///< throws evg::InputError naming the field
+  /// Weight of the training-camera prediction term [1]; 0: off. When on, the lean grid is
+  /// painted without the training images, which it must then predict (docs/learning.md).
+  double prediction_weight = 0.0;
+  int pixel_stride = 2;     ///< colour from every n-th pixel (speed)
+  bool prior_probe = true;  ///< map with the Prior Probe (learns its scale)
+  void validate() const;    ///< throws evg::InputError naming the field
 };
 
 /// What a criterion evaluation does not recompute: ranges and images of the learning views.
@@ -62,9 +65,13 @@ struct Criterion {
   double lower_variance = 0;    ///< fat grid, ground images [grey^2]
   double unknown_fraction = 0;  ///< touched cells (evidence != 0) left between the thresholds
   double miss_fraction = 0;     ///< mean over both grids of rays that met no cell
-  double seconds = 0;           ///< wall time of the evaluation [s]
-  double map_seconds = 0;       ///< of which mapping (evidence) [s]
-  double colour_seconds = 0;    ///< of which colouring both grids [s]
+  /// With prediction on: the training images' predicted pixels' mean squared error against
+  /// the lean grid painted from the other images [grey^2], and the fraction predicted.
+  double prediction_error = 0;
+  double predicted_fraction = 0;
+  double seconds = 0;         ///< wall time of the evaluation [s]
+  double map_seconds = 0;     ///< of which mapping (evidence) [s]
+  double colour_seconds = 0;  ///< of which colouring both grids [s]
 };
 
 /// Maps and colours one model (the unit learning repeats).
