@@ -103,9 +103,9 @@ void print_evaluation(const mapper::LearnEvaluation& e, std::size_t i, bool resu
                       double best) {
   const mapper::Criterion& c = e.criterion;
   char prediction[96] = "";
-  if (c.predicted_fraction > 0)
-    std::snprintf(prediction, sizeof prediction, ", predicted %.1f%% at %.1f grey^2",
-                  100 * c.predicted_fraction, c.prediction_error);
+  if (c.prediction_cost > 0)
+    std::snprintf(prediction, sizeof prediction, ", prediction %.1f (%.1f%% at %.1f) grey^2",
+                  c.prediction_cost, 100 * c.predicted_fraction, c.prediction_error);
   std::fprintf(stderr,
                "eval %3zu/%d  score %8.2f  best %8.2f  (lean %.1f, fat %.1f grey^2, unknown "
                "%.1f%%, miss %.1f%%%s)  %.1f s (map %.1f, colour %.1f)%s\n",

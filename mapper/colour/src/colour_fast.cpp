@@ -3,6 +3,8 @@
 // time. The camera rays are computed once per camera model, not once per image.
 #include <tbb/parallel_for.h>
 
+#include <array>
+
 #include "colour_detail.hpp"
 #include "evg/colour/colour.hpp"
 #include "evg/colour/colour_bricks.hpp"
@@ -80,6 +82,7 @@ ImagePrediction predict_images(const DenseGrid<float>& log_odds, const CellColou
   const CameraRays camera_rays(sources, options.pixel_stride);
   struct PerImage {
     double error = 0;  // sum over predicted pixels [grey^2]
+    double cost = 0;   // sum over all pixels: error, or the distance from the image's mean
     std::size_t pixels = 0, predicted = 0;
   };
   std::vector<PerImage> per_image(sources.size());
@@ -90,31 +93,43 @@ ImagePrediction predict_images(const DenseGrid<float>& log_odds, const CellColou
     const detail::PixelSamples samples(src.camera, options.pixel_stride);
     PerImage& out = per_image[s];
     out.pixels = rays.size();
+    const auto pixel = [&](std::size_t n, int c) {
+      return double(src.image.at(samples.u(n), samples.v(n), src.image.channels == 3 ? c : 0));
+    };
+    std::array<double, 3> mean{0, 0, 0};
+    for (std::size_t n = 0; n < rays.size(); ++n)
+      for (int c = 0; c < 3; ++c) mean[c] += pixel(n, c) / double(rays.size());
+    const auto distance2 = [&](std::size_t n, const std::array<double, 3>& to) {
+      double e = 0;
+      for (int c = 0; c < 3; ++c) e += (pixel(n, c) - to[c]) * (pixel(n, c) - to[c]);
+      return e / 3.0;
+    };
     for (std::size_t n = 0; n < rays.size(); ++n) {
       const std::int64_t hit = bricks.first_opaque(T.translation(), T.linear() * rays[n],
                                                    options.near_m, options.max_range_m);
-      if (hit < 0) continue;
-      const std::int32_t slot = slots(std::uint32_t(hit));
-      if (slot < 0 || colours.stats[std::size_t(slot)].count == 0) continue;
-      const CellColourStats& cell = colours.stats[std::size_t(slot)];
-      const std::uint8_t* px = &src.image.at(samples.u(n), samples.v(n));
-      double e = 0;
-      for (int c = 0; c < 3; ++c) {
-        const double d = 255.0 * double(cell.mean[c]) - double(px[src.image.channels == 3 ? c : 0]);
-        e += d * d;
+      const std::int32_t slot = hit < 0 ? -1 : slots(std::uint32_t(hit));
+      if (slot < 0 || colours.stats[std::size_t(slot)].count == 0) {
+        out.cost += distance2(n, mean);
+        continue;
       }
-      out.error += e / 3.0;
+      const CellColourStats& cell = colours.stats[std::size_t(slot)];
+      const double e =
+          distance2(n, {255.0 * cell.mean[0], 255.0 * cell.mean[1], 255.0 * cell.mean[2]});
+      out.error += e;
+      out.cost += e;
       ++out.predicted;
     }
   });
   ImagePrediction p;  // summed in image order: the same bytes for any thread count
-  double error = 0;
+  double error = 0, cost = 0;
   for (const PerImage& i : per_image) {
     error += i.error;
+    cost += i.cost;
     p.pixels += i.pixels;
     p.predicted += i.predicted;
   }
   p.mean_error_grey2 = p.predicted ? error / double(p.predicted) : 0.0;
+  p.mean_cost_grey2 = p.pixels ? cost / double(p.pixels) : 0.0;
   return p;
 }
 

@@ -116,9 +116,10 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
     const ImagePrediction p = predict_images(grid, lean_colours, training, lean);
     c.prediction_error = p.mean_error_grey2;
     c.predicted_fraction = p.predicted_fraction();
-    // An unpredicted pixel (no cell, or one no other image painted) costs what a miss does.
-    prediction_term = c.predicted_fraction * c.prediction_error +
-                      (1 - c.predicted_fraction) * options.miss_penalty;
+    // An unpredicted pixel (no cell, or one no other image painted) costs what predicting
+    // its image's mean colour would: carving a surface away never pays.
+    c.prediction_cost = p.mean_cost_grey2;
+    prediction_term = c.prediction_cost;
   }
   const auto coloured = std::chrono::steady_clock::now();
   c.upper_variance = upper.mean_variance;

@@ -20,6 +20,7 @@ nlohmann::json criterion_json(const Criterion& c) {
           {"miss_fraction", c.miss_fraction},
           {"prediction_error", c.prediction_error},
           {"predicted_fraction", c.predicted_fraction},
+          {"prediction_cost", c.prediction_cost},
           {"seconds", c.seconds},
           {"map_seconds", c.map_seconds},
           {"colour_seconds", c.colour_seconds}};
@@ -51,6 +52,7 @@ LearnEvaluation evaluation_of(const nlohmann::json& e, std::size_t n, const std:
   if (e.contains("prediction_error")) c.prediction_error = number(e, "prediction_error", path);
   if (e.contains("predicted_fraction"))
     c.predicted_fraction = number(e, "predicted_fraction", path);
+  if (e.contains("prediction_cost")) c.prediction_cost = number(e, "prediction_cost", path);
   if (e.contains("colour_seconds")) c.colour_seconds = number(e, "colour_seconds", path);
   return out;
 }

@@ -167,6 +167,22 @@ TEST(ImagePrediction, TheWallPaintedFromOneViewPredictsTheOther) {
       predict_images(carved, project_colours(carved, {views[0]}, o), {views[1]}, o);
   EXPECT_EQ(none.predicted, 0u);
   EXPECT_EQ(none.predicted_fraction(), 0.0);
+  // Predicting nothing costs the image's own variance; the right grid costs less, the
+  // spurious one more than the right one.
+  double variance = 0;
+  {
+    const ImageU8& im = views[1].image;
+    const std::size_t n = std::size_t(im.width) * im.height;
+    for (int c = 0; c < 3; ++c) {
+      double mean = 0, m2 = 0;
+      for (std::size_t i = 0; i < n; ++i) mean += im.data[3 * i + c] / double(n);
+      for (std::size_t i = 0; i < n; ++i) m2 += std::pow(im.data[3 * i + c] - mean, 2);
+      variance += m2 / double(n) / 3.0;
+    }
+  }
+  EXPECT_NEAR(none.mean_cost_grey2, variance, 1e-6 * variance);
+  EXPECT_LT(right.mean_cost_grey2, 0.6 * none.mean_cost_grey2);
+  EXPECT_GT(wrong.mean_cost_grey2, right.mean_cost_grey2);
 
   GridSpec other = scene_spec();
   other.dims.x() += 1;

@@ -106,8 +106,12 @@ struct ColourScore {
 struct ImagePrediction {
   double mean_error_grey2 = 0.0;  ///< over predicted pixels, mean over channels of the squared
                                   ///< difference pixel - cell mean [grey levels^2]
-  std::size_t pixels = 0;         ///< sampled pixels of the predicted images
-  std::size_t predicted = 0;      ///< of those, landing on a cell `colours` painted
+  /// Over every sampled pixel: the squared error where predicted, else the squared distance
+  /// from its image's mean colour (what predicting nothing but that mean would score)
+  /// [grey levels^2]. Below the images' variance only where the grid predicts better.
+  double mean_cost_grey2 = 0.0;
+  std::size_t pixels = 0;     ///< sampled pixels of the predicted images
+  std::size_t predicted = 0;  ///< of those, landing on a cell `colours` painted
   [[nodiscard]] double predicted_fraction() const {
     return pixels ? double(predicted) / double(pixels) : 0.0;
   }

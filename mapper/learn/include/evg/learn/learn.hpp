@@ -69,9 +69,10 @@ struct Criterion {
   /// the lean grid painted from the other images [grey^2], and the fraction predicted.
   double prediction_error = 0;
   double predicted_fraction = 0;
-  double seconds = 0;         ///< wall time of the evaluation [s]
-  double map_seconds = 0;     ///< of which mapping (evidence) [s]
-  double colour_seconds = 0;  ///< of which colouring both grids [s]
+  double prediction_cost = 0;  ///< the term weighed: ImagePrediction::mean_cost_grey2
+  double seconds = 0;          ///< wall time of the evaluation [s]
+  double map_seconds = 0;      ///< of which mapping (evidence) [s]
+  double colour_seconds = 0;   ///< of which colouring both grids [s]
 };
 
 /// Maps and colours one model (the unit learning repeats).
