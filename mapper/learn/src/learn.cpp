@@ -106,7 +106,6 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
   const ColourScore upper = score_colours(lean_colours);
   const ColourScore lower = score_colours(project_colours(grid, data.sources, fat));
   Criterion c;
-  double prediction_term = 0;
   if (predict) {
     std::vector<ColourSource> training;
     for (const ColourSource& s : data.sources)
@@ -119,7 +118,6 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
     // An unpredicted pixel (no cell, or one no other image painted) costs what predicting
     // its image's mean colour would: carving a surface away never pays.
     c.prediction_cost = p.mean_cost_grey2;
-    prediction_term = c.prediction_cost;
   }
   const auto coloured = std::chrono::steady_clock::now();
   c.upper_variance = upper.mean_variance;
@@ -128,7 +126,7 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
   c.miss_fraction = 1.0 - 0.5 * (upper.hit_fraction + lower.hit_fraction);
   c.score = 0.5 * (c.upper_variance + c.lower_variance) +
             options.unknown_penalty * c.unknown_fraction + options.miss_penalty * c.miss_fraction +
-            options.prediction_weight * prediction_term;
+            options.prediction_weight * c.prediction_cost;
   using Seconds = std::chrono::duration<double>;
   c.seconds = Seconds(std::chrono::steady_clock::now() - start).count();
   c.map_seconds = Seconds(mapped - start).count();

@@ -133,6 +133,33 @@ TEST(LearnCriterion, AModelThatMapsNothingScoresWorse) {
   EXPECT_GT(bad.score, good.score);
 }
 
+// Prediction: the training image is held out of the lean grid's paint and predicted from it;
+// the blind model predicts nothing and pays the image's variance for it.
+TEST(LearnCriterion, PredictingTheTrainingImagesPricesAnEmptyGrid) {
+  LearnData data = scene();
+  data.sources.back().kind = io::ViewKind::kTraining;  // the last view's top camera
+  LearnOptions o = quick_options();
+  o.prediction_weight = 1.0;
+  const Criterion good = evaluate_criterion(data, SensorModel{}, o);
+  SensorModel blind;
+  blind.occupied_weight = 0.0;
+  const Criterion bad = evaluate_criterion(data, blind, o);
+  EXPECT_GT(good.predicted_fraction, 0.3);
+  EXPECT_EQ(bad.predicted_fraction, 0.0);
+  EXPECT_GT(bad.prediction_cost, good.prediction_cost);
+  o.prediction_weight = 0.0;
+  const Criterion off = evaluate_criterion(data, SensorModel{}, o);
+  EXPECT_EQ(off.prediction_cost, 0.0);
+  // The score carries the weighted cost; the lean grid paints without the training image.
+  const double parts = 0.5 * (good.upper_variance + good.lower_variance) +
+                       o.unknown_penalty * good.unknown_fraction +
+                       o.miss_penalty * good.miss_fraction + 1.0 * good.prediction_cost;
+  EXPECT_NEAR(good.score, parts, 1e-9 * parts);
+  EXPECT_NE(good.upper_variance, off.upper_variance);
+  o.prediction_weight = 1.0;
+  EXPECT_THROW((void)evaluate_criterion(scene(), SensorModel{}, o), InputError);  // none held out
+}
+
 TEST(LearnOptions, RejectBadValuesByName) {
   LearnOptions o;
   o.algorithm = "newton";
