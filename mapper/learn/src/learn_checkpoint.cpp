@@ -59,13 +59,31 @@ LearnEvaluation evaluation_of(const nlohmann::json& e, std::size_t n, const std:
 
 }  // namespace
 
+std::string criterion_inputs(const LearnData& data, const LearnOptions& options) {
+  nlohmann::json images = nlohmann::json::array(), ranged = nlohmann::json::array();
+  for (const ColourSource& s : data.sources)
+    images.push_back(s.view_id + ":" + io::to_string(s.kind));
+  for (const ViewRanges& r : data.ranges) ranged.push_back(r.view_id);
+  const nlohmann::json j = {{"images", images},
+                            {"ranged_views", ranged},
+                            {"pixel_stride", options.pixel_stride},
+                            {"thresholds", {options.thresholds.occupied, options.thresholds.empty}},
+                            {"unknown_penalty", options.unknown_penalty},
+                            {"miss_penalty", options.miss_penalty},
+                            {"prediction_weight", options.prediction_weight},
+                            {"prior_probe", options.prior_probe}};
+  return j.dump();
+}
+
 void write_learn_checkpoint(const std::string& path, const std::vector<LearnedParameter>& params,
-                            const std::vector<LearnEvaluation>& history) {
+                            const std::vector<LearnEvaluation>& history,
+                            const std::string& inputs) {
   nlohmann::json j;
   j["format"] = kFormat;
   j["version"] = 1;
   for (const LearnedParameter& p : params)
     j["parameters"].push_back({{"name", p.name}, {"lower", p.lower}, {"upper", p.upper}});
+  if (!inputs.empty()) j["criterion_inputs"] = nlohmann::json::parse(inputs);
   j["evaluations"] = nlohmann::json::array();
   for (const LearnEvaluation& e : history) {
     nlohmann::json ej = criterion_json(e.criterion);
@@ -80,7 +98,8 @@ void write_learn_checkpoint(const std::string& path, const std::vector<LearnedPa
 }
 
 std::vector<LearnEvaluation> read_learn_checkpoint(const std::string& path,
-                                                   const std::vector<LearnedParameter>& params) {
+                                                   const std::vector<LearnedParameter>& params,
+                                                   const std::string& inputs) {
   std::ifstream in(path);
   if (!in) throw IoError(path, "cannot read the checkpoint");
   std::stringstream text;
@@ -103,6 +122,16 @@ std::vector<LearnEvaluation> read_learn_checkpoint(const std::string& path,
   if (!same)
     throw InputError(path, 0, "parameters",
                      "the checkpoint was made with other parameters or ranges; use a new one");
+  if (!inputs.empty() && j.contains("criterion_inputs")) {
+    const nlohmann::json want = nlohmann::json::parse(inputs);
+    const nlohmann::json& have = j["criterion_inputs"];
+    for (const auto& [key, value] : want.items())
+      if (!have.is_object() || !have.contains(key) || have[key] != value)
+        throw InputError(path, 0, "criterion_inputs." + key,
+                         "the checkpoint was made with other " + key +
+                             " than this run's; resume with the options it began with, or "
+                             "use a new one");
+  }
   std::vector<LearnEvaluation> out;
   if (!j.contains("evaluations") || !j["evaluations"].is_array())
     throw InputError(path, 0, "evaluations", "missing");

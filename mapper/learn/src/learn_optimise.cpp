@@ -57,6 +57,7 @@ struct Loop {
   bool replaying = true;
   LearnResult result;
   std::exception_ptr error;
+  std::string inputs;  // criterion_inputs(): what the checkpoint must have been made with
 
   double evaluate(const std::vector<double>& unit) {
     std::vector<double> values(unit.size());
@@ -80,7 +81,7 @@ struct Loop {
     if (result.history.size() == 1 || e.criterion.score < result.best_evaluation.criterion.score)
       result.best_evaluation = e;
     if (!resumed && !checkpoint.empty())
-      write_learn_checkpoint(checkpoint, options.parameters, result.history);
+      write_learn_checkpoint(checkpoint, options.parameters, result.history, inputs);
     if (observer) observer(e, result.history.size() - 1, resumed);
     return e.criterion.score;
   }
@@ -93,9 +94,19 @@ LearnResult learn_sensor_model(const LearnData& data, const SensorModel& start,
                                bool resume, const LearnObserver& observer) {
   options.validate();
   start.validate("start model");
-  Loop loop{data, start, options, checkpoint_path, observer, {}, 0, true, {}, nullptr};
+  Loop loop{data,
+            start,
+            options,
+            checkpoint_path,
+            observer,
+            {},
+            0,
+            true,
+            {},
+            nullptr,
+            criterion_inputs(data, options)};
   if (resume && !checkpoint_path.empty())
-    loop.replay = read_learn_checkpoint(checkpoint_path, options.parameters);
+    loop.replay = read_learn_checkpoint(checkpoint_path, options.parameters, loop.inputs);
   const std::size_t n = options.parameters.size();
   nlopt::opt opt(algorithm_of(options.algorithm), unsigned(n));
   opt.set_lower_bounds(std::vector<double>(n, 0.0));

@@ -205,5 +205,33 @@ TEST(LearnCheckpoint, RejectsOtherParametersAndCorruptFiles) {
   EXPECT_THROW((void)read_learn_checkpoint(tmp.file("missing.json"), params), IoError);
 }
 
+// A resume with other images or criterion options than the checkpoint's is refused, naming
+// what differs: it would replay scores of another criterion.
+TEST(LearnCheckpoint, RefusesAResumeWithOtherImagesOrCriterionOptions) {
+  test::TempDir tmp;
+  const std::string cp = tmp.file("cp.json");
+  LearnOptions o = quick_options();
+  o.max_evals = 2;
+  (void)learn_sensor_model(scene(), SensorModel{}, o, cp, false);
+  EXPECT_EQ(learn_sensor_model(scene(), SensorModel{}, o, cp, true).resumed, 2u);
+  const auto refusal = [&](const LearnData& data, const LearnOptions& options) {
+    try {
+      (void)learn_sensor_model(data, SensorModel{}, options, cp, true);
+    } catch (const InputError& e) {
+      return e.key();
+    }
+    return std::string("(none)");
+  };
+  LearnOptions strided = o;
+  strided.pixel_stride = 2;
+  EXPECT_EQ(refusal(scene(), strided), "criterion_inputs.pixel_stride");
+  LearnData fewer = scene();
+  fewer.sources.pop_back();  // as --no-overhead or --no-training-camera would
+  EXPECT_EQ(refusal(fewer, o), "criterion_inputs.images");
+  // A checkpoint from before the inputs were recorded still resumes.
+  write_learn_checkpoint(cp, o.parameters, read_learn_checkpoint(cp, o.parameters));
+  EXPECT_EQ(refusal(fewer, o), "(none)");
+}
+
 }  // namespace
 }  // namespace evg::mapper

@@ -105,12 +105,22 @@ using LearnObserver = std::function<void(const LearnEvaluation&, std::size_t ind
                                              const std::string& checkpoint_path, bool resume,
                                              const LearnObserver& observer = {});
 
-/// Checkpoint file (JSON): parameter names and the evaluations so far.
+/// What a criterion evaluation depends on besides the model, as a JSON text: the images
+/// (view id and kind, in order), the ranged views, the stride, thresholds, penalties, the
+/// prediction weight and the Prior Probe. A checkpoint keeps it so a resume cannot mix runs.
+[[nodiscard]] std::string criterion_inputs(const LearnData& data, const LearnOptions& options);
+
+/// Checkpoint file (JSON): parameter names, the criterion's inputs (criterion_inputs(); empty:
+/// not recorded) and the evaluations so far.
 void write_learn_checkpoint(const std::string& path, const std::vector<LearnedParameter>& params,
-                            const std::vector<LearnEvaluation>& history);
-/// Throws evg::IoError if unreadable, evg::InputError naming the file and key if malformed.
+                            const std::vector<LearnEvaluation>& history,
+                            const std::string& inputs = "");
+/// Throws evg::IoError if unreadable, evg::InputError naming the file and key if malformed or
+/// made with other parameters, or with other criterion inputs than `inputs` (when both the
+/// file and the caller give them; checkpoints from before they were recorded are read as is).
 [[nodiscard]] std::vector<LearnEvaluation> read_learn_checkpoint(
-    const std::string& path, const std::vector<LearnedParameter>& params);
+    const std::string& path, const std::vector<LearnedParameter>& params,
+    const std::string& inputs = "");
 
 /// The learning curve (score per evaluation and best so far) as a small RGB plot.
 [[nodiscard]] ImageU8 plot_learning_curve(const std::vector<LearnEvaluation>& history,
