@@ -14,6 +14,7 @@
 #include "evg/evidence/sensor_model.hpp"
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/grid_io.hpp"
+#include "evg/io/pose_noise_spec.hpp"
 #include "evg/io/ranges_io.hpp"
 #include "evg/map/map_builder.hpp"
 #include "evg/map/registered_map.hpp"
@@ -30,6 +31,8 @@ struct MapArgs {
   std::string dataset_dir, out, model_path, views, save_model, ranges, calibration, poses_out;
   bool register_stops = false;
   std::string residual = "match";
+  std::string odometry_noise;  ///< with --register: the stated odometry noise spec
+  double registration_sigma = mapper::RegisterParams{}.registration_sigma_m;
   float normalise = mapper::RegisterParams{}.normalised_log_odds;
   std::string prior_probe = "off";
   std::string consistency = "on";
@@ -130,7 +133,27 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
   mapper::RegisterParams params;
   params.normalised_log_odds = a.normalise;
   params.residual = parse_residual(a.residual);
+  params.registration_sigma_m = a.registration_sigma;
   params.validate("--normalise");
+  mapper::OdometryPrior odometry;
+  if (!a.odometry_noise.empty()) {
+    const io::PoseNoise stated = io::parse_pose_noise(a.odometry_noise, "--odometry-noise");
+    std::map<int, std::size_t> views_of_stop;
+    for (std::size_t v : views) {
+      ++views_of_stop[dataset.views[v].stop];
+      odometry.rig_position.push_back(dataset.views[v].T_world_rig.translation());
+    }
+    std::size_t fewest = views.size();
+    for (const auto& [stop, n] : views_of_stop) fewest = std::min(fewest, n);
+    odometry.sigma = mapper::relative_stop_sigma(stated, fewest);
+    if (odometry.sigma == mapper::Vec6::Zero()) odometry.rig_position.clear();
+    std::fprintf(stderr,
+                 "odometry prior per stop: %.1f %.1f %.1f mm, %.2f %.2f %.2f deg; a registration "
+                 "trusted to %.1f mm\n",
+                 1e3 * odometry.sigma[0], 1e3 * odometry.sigma[1], 1e3 * odometry.sigma[2],
+                 odometry.sigma[3] / kPi * 180, odometry.sigma[4] / kPi * 180,
+                 odometry.sigma[5] / kPi * 180, 1e3 * params.registration_sigma_m);
+  }
   std::vector<evg::ViewRanges> ranged;
   std::vector<int> stop_of_view;
   const ProgressFn progress = progress_printer();
@@ -148,7 +171,7 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
   }
   for (std::size_t v : views) stop_of_view.push_back(dataset.views[v].stop);
   const mapper::RegisteredMap m = mapper::build_registered_map(
-      dataset.grid, dataset.rig, ranged, stop_of_view, model, options, params, progress);
+      dataset.grid, dataset.rig, ranged, stop_of_view, model, options, params, progress, odometry);
   io::write_grid(a.out, m.grid);
   write_poses(a.poses_out, dataset, views, m);
   print_summary(m.grid, m.stats);
@@ -171,6 +194,12 @@ void run_map(const MapArgs& a) {
     throw InputError("", 0, "--rubber-sheet", "does not go with --register yet");
   if (!a.poses_out.empty() && !a.register_stops)
     throw InputError("", 0, "--poses-out", "needs --register");
+  if (!a.odometry_noise.empty() && !a.register_stops)
+    throw InputError("", 0, "--odometry-noise", "needs --register");
+  if (!a.odometry_noise.empty()) (void)io::parse_pose_noise(a.odometry_noise, "--odometry-noise");
+  if (!(a.registration_sigma > 0 && a.registration_sigma < 10))
+    throw InputError("", 0, "--registration-sigma",
+                     "must be in (0, 10) m, got " + std::to_string(a.registration_sigma));
   MapArgs args = a;
   if (args.register_stops && args.poses_out.empty()) {
     const std::string::size_type dot = args.out.rfind('.');
@@ -275,6 +304,14 @@ const RegisterCommand kMap{
        sub.add_option("--poses-out", a->poses_out,
                       "with --register: the corrected poses (JSON; default: OUT with "
                       ".poses.json)");
+       sub.add_option("--odometry-noise", a->odometry_noise,
+                      "with --register: the odometry's stated noise, in --pose-noise's syntax "
+                      "(e.g. drift=2cm,1deg); each registration is pulled toward the reported "
+                      "motion by it (default: no such pull)");
+       sub.add_option("--registration-sigma", a->registration_sigma,
+                      "with --odometry-noise: how far one registration is trusted along the "
+                      "direction it fixes best [m]")
+           ->default_val(a->registration_sigma);
        add_normalise_option(sub, a->normalise);
        add_residual_option(sub, a->residual);
        add_rubber_sheet_options(sub, a->sheet);

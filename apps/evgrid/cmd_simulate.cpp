@@ -5,6 +5,7 @@
 
 #include "command.hpp"
 #include "evg/core/error.hpp"
+#include "evg/io/pose_noise_spec.hpp"
 #include "evg/sim/pose_noise.hpp"
 #include "evg/sim/scene.hpp"
 #include "evg/sim/simulate.hpp"
@@ -30,7 +31,7 @@ void run_simulate(const SimulateArgs& a) {
   refuse_outputs_over_inputs({{"--out", a.out_dir}}, {{"scene", a.scene_path}});
   sim::SimulateOptions options;  // every input is checked before anything is written
   options.seed = a.seed;
-  options.pose_noise = sim::parse_pose_noise(a.pose_noise);
+  options.pose_noise = io::parse_pose_noise(a.pose_noise);
   options.imperfections = !a.no_imperfections;
   options.pictures = !a.no_pictures;
   options.threads = a.threads;
@@ -44,7 +45,7 @@ void run_simulate(const SimulateArgs& a) {
               r.views, r.images, static_cast<unsigned long long>(a.seed));
   std::printf("calibration residual  %.2f px max (reported vs true, after rectification)\n",
               r.calibration_residual_px);
-  std::printf("pose noise  %s\n", sim::format_pose_noise(options.pose_noise).c_str());
+  std::printf("pose noise  %s\n", io::format_pose_noise(options.pose_noise).c_str());
   std::printf("truth      %zu occupied cells, %zu observed cells of %zu\n", r.occupied_cells,
               r.observed_cells, scene.grid.cell_count());
   if (options.pictures)

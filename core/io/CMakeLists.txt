@@ -4,5 +4,6 @@ evg_module(io
   SOURCES src/image_io.cpp src/grid_io.cpp src/dataset_io.cpp src/json_geometry.cpp
           src/atomic_file.cpp src/staged_output.cpp src/calibration_io.cpp
           src/ranges_io.cpp src/read_limits.cpp src/trajectory_io.cpp
+          src/pose_noise_spec.cpp
   PUBLIC evg::core
   PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)

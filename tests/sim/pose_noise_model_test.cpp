@@ -25,20 +25,20 @@ double sample_sigma(const std::vector<double>& v) {
 }
 
 TEST(PoseNoiseSpec, ParsesTermsWithUnits) {
-  const auto n = parse_pose_noise("jitter=0.01m,0.5deg,drift=2mm,0.1deg");
+  const auto n = io::parse_pose_noise("jitter=0.01m,0.5deg,drift=2mm,0.1deg");
   EXPECT_DOUBLE_EQ(n.jitter_m, 0.01);
   EXPECT_NEAR(n.jitter_rad, 0.5 * kDeg, 1e-15);
   EXPECT_DOUBLE_EQ(n.drift_m_per_stop, 0.002);
   EXPECT_NEAR(n.drift_rad_per_stop, 0.1 * kDeg, 1e-15);
-  const auto only = parse_pose_noise("drift=0.2deg");
+  const auto only = io::parse_pose_noise("drift=0.2deg");
   EXPECT_EQ(only.jitter_m, 0.0);
   EXPECT_NEAR(only.drift_rad_per_stop, 0.2 * kDeg, 1e-15);
-  EXPECT_FALSE(parse_pose_noise("none").any());
+  EXPECT_FALSE(io::parse_pose_noise("none").any());
 }
 
 TEST(PoseNoiseSpec, FormatReadsBack) {
-  const auto n = parse_pose_noise("jitter=1cm,0.5deg,drift=0.003m");
-  const auto r = parse_pose_noise(format_pose_noise(n));
+  const auto n = io::parse_pose_noise("jitter=1cm,0.5deg,drift=0.003m");
+  const auto r = io::parse_pose_noise(io::format_pose_noise(n));
   EXPECT_DOUBLE_EQ(r.jitter_m, n.jitter_m);
   EXPECT_DOUBLE_EQ(r.jitter_rad, n.jitter_rad);
   EXPECT_DOUBLE_EQ(r.drift_m_per_stop, n.drift_m_per_stop);
@@ -51,14 +51,14 @@ TEST(PoseNoiseSpec, BadSpecsAreNamed) {
                        "jitter=0.01m,", "drift=3rad",         "jitter=1km"};
   for (const char* spec : bad) {
     try {
-      (void)parse_pose_noise(spec);
+      (void)io::parse_pose_noise(spec);
       ADD_FAILURE() << "accepted '" << spec << "'";
     } catch (const InputError& e) {
       EXPECT_EQ(e.file(), "--pose-noise") << spec;
     }
   }
   try {
-    (void)parse_pose_noise("wobble=1m");
+    (void)io::parse_pose_noise("wobble=1m");
   } catch (const InputError& e) {
     EXPECT_EQ(e.key(), "wobble");
     EXPECT_NE(std::string(e.what()).find("wobble=1m"), std::string::npos);
@@ -127,7 +127,7 @@ TEST(PoseNoiseModel, DriftIsAPlanarRandomWalkSharedByAStop) {
 TEST(PoseNoiseModel, AStopErrorIsSharedByItsViewsAndIndependentBetweenStops) {
   const int stops = 2000;
   const auto views = long_traverse(stops, 3);
-  const auto n = parse_pose_noise("stop=2cm,1deg");
+  const auto n = io::parse_pose_noise("stop=2cm,1deg");
   const auto reported = reported_poses(views, n, 11);
   // The world-frame error of a view: shift, and the rotation about the rig's own centre.
   auto error_at = [&](std::size_t i) {
@@ -156,14 +156,14 @@ TEST(PoseNoiseModel, AStopErrorIsSharedByItsViewsAndIndependentBetweenStops) {
   double c = 0;
   for (int s = 1; s < stops; ++s) c += dt[0][std::size_t(s)] * dt[0][std::size_t(s - 1)];
   EXPECT_LT(std::abs(c / (stops - 1)), 0.1 * 0.02 * 0.02);
-  const auto r = parse_pose_noise(format_pose_noise(n));
+  const auto r = io::parse_pose_noise(io::format_pose_noise(n));
   EXPECT_DOUBLE_EQ(r.stop_m, 0.02);
   EXPECT_DOUBLE_EQ(r.stop_rad, 1.0 * kDeg);
 }
 
 TEST(PoseNoiseModel, SameSeedSameNoiseOtherSeedOther) {
   const auto views = long_traverse(10, 4);
-  const auto n = parse_pose_noise("jitter=0.01m,0.5deg,drift=0.002m,0.1deg");
+  const auto n = io::parse_pose_noise("jitter=0.01m,0.5deg,drift=0.002m,0.1deg");
   const auto a = reported_poses(views, n, 1), b = reported_poses(views, n, 1);
   const auto c = reported_poses(views, n, 2);
   for (std::size_t i = 0; i < 40; ++i) {

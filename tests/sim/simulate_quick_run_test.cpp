@@ -98,7 +98,7 @@ TEST(SimulateQuickRun, SameSeedGivesIdenticalBytesOtherSeedDoesNot) {
   test::TempDir tmp;
   SimulateOptions o;
   o.seed = 5;
-  o.pose_noise = parse_pose_noise("jitter=0.01m,0.5deg,drift=0.002m,0.1deg");
+  o.pose_noise = io::parse_pose_noise("jitter=0.01m,0.5deg,drift=0.002m,0.1deg");
   (void)simulate(quick_hallway(), o, tmp.file("a"), {});
   o.threads = 1;  // a different thread count must not change a byte
   (void)simulate(quick_hallway(), o, tmp.file("b"), {});
@@ -127,7 +127,7 @@ TEST(SimulateQuickRun, SameSeedGivesIdenticalBytesOtherSeedDoesNot) {
 TEST(SimulateQuickRun, PoseNoiseMovesOnlyTheReportedPoses) {
   test::TempDir tmp;
   SimulateOptions o;
-  o.pose_noise = parse_pose_noise("jitter=0.02m,1deg");
+  o.pose_noise = io::parse_pose_noise("jitter=0.02m,1deg");
   o.pictures = false;
   (void)simulate(quick_hallway(), o, tmp.file("ds"), {});
   const io::Dataset d = io::read_dataset(tmp.file("ds"));

@@ -136,6 +136,59 @@ void analyse(RegisterResult& out, const Linearization& lin, double radius, std::
                    eu.eigenvectors().transpose();
 }
 
+// The pull toward the first guess, 0.5 dev^T K dev: the displacement of `point` (partial frame)
+// and the rotation vector from T_init to T, in the working frame.
+struct PriorTerm {
+  Pose T_init = Pose::Identity();
+  Vec3 point = Vec3::Zero();
+  Vec6 stiffness = Vec6::Zero();
+
+  [[nodiscard]] Vec6 deviation(const Pose& T) const {
+    Vec6 dev;
+    dev.head<3>() = T * point - T_init * point;
+    const Eigen::AngleAxisd aa(T.linear() * T_init.linear().transpose());
+    dev.tail<3>() = aa.axis() * aa.angle();
+    return dev;
+  }
+  [[nodiscard]] double cost(const Pose& T) const {
+    const Vec6 dev = deviation(T);
+    return 0.5 * dev.dot(stiffness.asDiagonal() * dev);
+  }
+  // Gauss-Newton terms for a step (dt, dw) that turns about T * point: the point moves by dt
+  // and the rotation vector by dw (to first order), so the Jacobian is the identity.
+  void add(const Pose& T, Mat6& H, Vec6& g) const {
+    H += Mat6(stiffness.asDiagonal());
+    g += stiffness.asDiagonal() * deviation(T);
+  }
+};
+
+// Without a MotionPrior, a weak pull (`prior_weight` per sample, about the samples' centroid)
+// keeps directions the samples do not fix where they were; the same stiffness on translation
+// and on rotation at the RMS radius. With one, its inverse variances.
+PriorTerm make_prior(const Pose& T_init, const Vec3& centroid, double radius, std::size_t n,
+                     const RegisterParams& params, const MotionPrior* prior) {
+  PriorTerm p;
+  p.T_init = T_init;
+  if (prior) {
+    p.point = prior->centre;
+    p.stiffness = prior->sigma.cwiseProduct(prior->sigma).cwiseInverse();
+    return p;
+  }
+  const double k_t = params.prior_weight * double(n);
+  p.point = centroid;
+  p.stiffness << k_t, k_t, k_t, k_t * radius * radius, k_t * radius * radius, k_t * radius * radius;
+  return p;
+}
+
+// The factor that turns the samples' cost into a negative log-likelihood beside a MotionPrior:
+// the direction of translation they fix best gets the information 1 / registration_sigma^2.
+double data_scale(const Linearization& lin, const RegisterParams& params) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(full(lin.H).topLeftCorner<3, 3>());
+  const double top = es.eigenvalues()[2];
+  if (!(top > 0)) return 0.0;  // the samples see nothing: the prior alone
+  return 1.0 / (params.registration_sigma_m * params.registration_sigma_m * top);
+}
+
 }  // namespace
 
 void RegisterParams::validate(const std::string& where) const {
@@ -151,6 +204,8 @@ void RegisterParams::validate(const std::string& where) const {
   if (!(rotation_eps > 0)) bad("rotation_eps", "must be positive");
   if (!(weak_fraction > 0 && weak_fraction < 1)) bad("weak_fraction", "must be in (0, 1)");
   if (!(prior_weight >= 0)) bad("prior_weight", "must not be negative");
+  if (!(registration_sigma_m > 0 && registration_sigma_m < 10))
+    bad("registration_sigma_m", "must be in (0, 10) m");
   if (!(normalised_log_odds >= 0 && normalised_log_odds < 50))
     bad("normalised_log_odds", "must be 0 (off) or in (0, 50) log-odds");
 }
@@ -161,8 +216,11 @@ const char* direction_name(int k) {
 }
 
 RegisterResult register_samples(const RegistrationTarget& target, const PartialSamples& samples,
-                                const Pose& T_init, const RegisterParams& params) {
+                                const Pose& T_init, const RegisterParams& params,
+                                const MotionPrior* prior) {
   params.validate();
+  if (prior && !(prior->sigma.minCoeff() > 0 && prior->sigma.allFinite()))
+    throw InputError("register", 0, "prior.sigma", "every standard deviation must be positive");
   const std::vector<Vec3>& p_partial = samples.points;
   if (samples.target.size() < std::size_t(std::min(params.levels, target.levels())))
     throw InputError("register", 0, "levels", "the samples were prepared for fewer levels");
@@ -181,42 +239,34 @@ RegisterResult register_samples(const RegistrationTarget& target, const PartialS
   for (const Vec3& p : p_partial) radius_sq += (p - centroid).squaredNorm();
   const double radius = std::max(std::sqrt(radius_sq / double(p_partial.size())), 1e-3);
 
-  // A weak prior toward the first guess keeps directions the samples do not fix where they
-  // were; the same stiffness on translation and on rotation at the RMS radius.
-  const double k_t = params.prior_weight * double(p_partial.size());
-  Vec6 stiffness;
-  stiffness << k_t, k_t, k_t, k_t * radius * radius, k_t * radius * radius, k_t * radius * radius;
-  auto deviation = [&](const Pose& T) {
-    Vec6 dev;
-    dev.head<3>() = T * centroid - T_init * centroid;
-    const Eigen::AngleAxisd aa(T.linear() * T_init.linear().transpose());
-    dev.tail<3>() = aa.axis() * aa.angle();
-    return dev;
-  };
-  auto prior_cost = [&](const Pose& T) {
-    const Vec6 dev = deviation(T);
-    return 0.5 * dev.dot(stiffness.asDiagonal() * dev);
-  };
-
+  const PriorTerm prior_term =
+      make_prior(T_init, centroid, radius, p_partial.size(), params, prior);
+  // Steps turn about the prior's point: there its stiffness is diagonal in the step, so that
+  // Levenberg-Marquardt's diagonal damping does not lock a rotation the prior leaves free.
+  const Vec3 pivot = prior_term.point;
   Pose T = T_init;
   Linearization lin;
   const int coarsest = std::min(params.levels, target.levels()) - 1;
   for (int level = coarsest; level >= 0; --level) {
     double mu = 1e-4;
-    Vec3 centre = T * centroid;
+    Vec3 centre = T * pivot;
     lin = linearize(target, level, samples, T, centre, params, true);
+    const double alpha = prior ? data_scale(lin, params) : 1.0;
     bool level_converged = false;
     for (int it = 0; it < params.max_iterations; ++it) {
       ++out.iterations;
-      const Mat6 H = Mat6(full(lin.H)) + Mat6(stiffness.asDiagonal());
+      Mat6 H = alpha * full(lin.H);
+      Vec6 g = alpha * lin.g;
+      prior_term.add(T, H, g);
       const double top = std::max(H.diagonal().maxCoeff(), 1e-12);
       Mat6 A = H;
       for (int k = 0; k < 6; ++k) A(k, k) += mu * std::max(H(k, k), 1e-6 * top);
-      const Vec6 d = -A.ldlt().solve(lin.g + stiffness.asDiagonal() * deviation(T));
+      const Vec6 d = -A.ldlt().solve(g);
       const Pose T_new = apply_step(T, d, centre);
       const double cost_new =
-          linearize(target, level, samples, T_new, centre, params, false).cost + prior_cost(T_new);
-      const double cost_now = lin.cost + prior_cost(T);
+          alpha * linearize(target, level, samples, T_new, centre, params, false).cost +
+          prior_term.cost(T_new);
+      const double cost_now = alpha * lin.cost + prior_term.cost(T);
       // Coarse levels only need to bring the pose into the next level's basin.
       const double loose = level > 0 ? 0.05 * target.level(level).spec().cell_size : 0.0;
       const bool small =
@@ -225,7 +275,7 @@ RegisterResult register_samples(const RegistrationTarget& target, const PartialS
       if (cost_new < cost_now) {
         T = T_new;
         mu = std::max(mu / 3, 1e-9);
-        centre = T * centroid;
+        centre = T * pivot;
         lin = linearize(target, level, samples, T, centre, params, true);
         if (small) {
           level_converged = true;
@@ -243,6 +293,8 @@ RegisterResult register_samples(const RegistrationTarget& target, const PartialS
   }
   out.T_working_partial = T;
   out.rotation_centre = T * centroid;
+  if (pivot != centroid)  // the information is reported about the samples' centroid
+    lin = linearize(target, 0, samples, T, out.rotation_centre, params, true);
   out.cost = lin.cost / double(p_partial.size());
   out.mean_probability = lin.probability / double(p_partial.size());
   analyse(out, lin, radius, p_partial.size(), params);

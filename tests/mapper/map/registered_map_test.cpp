@@ -165,6 +165,73 @@ TEST(RegisteredMap, AStopReportedFourCentimetresAndThreeDegreesOffIsMovedBack) {
             0.5 * (reported.origin_world - real.origin_world).norm());
 }
 
+TEST(RegisteredMap, RelativeStopSigmaFollowsTheStatedModel) {
+  io::PoseNoise n;
+  n.drift_m_per_stop = 0.02;
+  n.drift_rad_per_stop = 1 * kDeg;
+  const Vec6 drift = relative_stop_sigma(n, 3);
+  EXPECT_DOUBLE_EQ(drift[0], 0.02);
+  EXPECT_DOUBLE_EQ(drift[1], 0.02);
+  EXPECT_DOUBLE_EQ(drift[2], 1e-3);  // drift is planar: z, roll and pitch at the floor
+  EXPECT_DOUBLE_EQ(drift[3], 1e-3);
+  EXPECT_DOUBLE_EQ(drift[5], 1 * kDeg);
+  n = {};
+  n.stop_m = 0.01;
+  n.jitter_rad = 0.003;
+  const Vec6 stop = relative_stop_sigma(n, 2);  // the stop's error twice, the jitter averaged
+  EXPECT_NEAR(stop[2], 0.01 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(stop[4], 0.003, 1e-12);
+}
+
+TEST(RegisteredMap, ThePreviousStopsErrorIsCarriedToTheNextRig) {
+  // A stop whose rig at `from` was reported 3 cm off and turned 2 degrees about itself: the
+  // next stop, a metre on, gets the same shift and the same turn about its own rig.
+  const Vec3 from(1, 2, 0.5), to(2, 2.3, 0.5);
+  const Pose C = error_move(from, Vec3(0.03, -0.01, 0), Vec3(0, 0, 1), 2 * kDeg);
+  const Pose next = same_error_at(C, from, to);
+  EXPECT_TRUE(next.linear().isApprox(C.linear()));
+  EXPECT_LT(((next * to - to) - (C * from - from)).norm(), 1e-12);
+  // The correction itself would have swung the next rig sideways by about 2 degrees x 1 m.
+  EXPECT_GT(((C * to - to) - (C * from - from)).norm(), 0.03);
+}
+
+TEST(RegisteredMap, AnOdometryPriorHoldsStopsTheReportedMotionGotRight) {
+  // Every stop reported exactly: registration alone still moves them by the profile bias; the
+  // odometry's stated 2 cm and 1 degree a stop (and its flat floor) holds them nearer.
+  const Traverse r = run(Pose::Identity());
+  OdometryPrior odometry;
+  odometry.sigma << 0.02, 0.02, 1e-3, 1e-3, 1e-3, 1 * kDeg;
+  for (std::size_t v = 0; v < r.views.size(); ++v)
+    odometry.rig_position.push_back(r.eyes[std::size_t(r.stops[v])]);
+  const RegisteredMap alone = build_registered_map(room_grid(), make_equilateral_rig({}), r.views,
+                                                   r.stops, SensorModel(), MapOptions(), {});
+  RegisterParams params;
+  params.registration_sigma_m = 0.015;  // the evidence trusted to 15 mm, the odometry to 20
+  const RegisteredMap held =
+      build_registered_map(room_grid(), make_equilateral_rig({}), r.views, r.stops, SensorModel(),
+                           MapOptions(), params, {}, odometry);
+  double worst_alone = 0, worst_held = 0;
+  for (int s = 1; s < 4; ++s) {
+    const std::size_t k = std::size_t(s);
+    worst_alone = std::max(
+        worst_alone, worst_within(alone.stops[k].correction, Pose::Identity(), r.eyes[k], 1.0));
+    worst_held = std::max(worst_held,
+                          worst_within(held.stops[k].correction, Pose::Identity(), r.eyes[k], 1.0));
+  }
+  EXPECT_LT(worst_held, 0.7 * worst_alone) << "alone " << worst_alone << ", held " << worst_held;
+  EXPECT_LT(worst_held, 0.012);
+}
+
+TEST(RegisteredMap, AnOdometryPriorOfTheWrongLengthIsRefused) {
+  const Traverse r = run(Pose::Identity());
+  OdometryPrior odometry;
+  odometry.sigma << 0.02, 0.02, 1e-3, 1e-3, 1e-3, 1 * kDeg;
+  odometry.rig_position.assign(r.views.size() - 1, Vec3::Zero());
+  EXPECT_THROW((void)build_registered_map(room_grid(), make_equilateral_rig({}), r.views, r.stops,
+                                          SensorModel(), MapOptions(), {}, {}, odometry),
+               InputError);
+}
+
 TEST(RegisteredMap, MismatchedStopNumbersAreRefused) {
   const Traverse r = run(Pose::Identity());
   std::vector<int> stops = r.stops;

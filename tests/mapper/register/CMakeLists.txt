@@ -1,2 +1,3 @@
 evg_tests_per_file(mapper_register LIBS evg::register
-  FILES register_known_answer_test.cpp corridor_weak_test.cpp bad_input_test.cpp)
+  FILES register_known_answer_test.cpp corridor_weak_test.cpp bad_input_test.cpp
+        motion_prior_test.cpp)

@@ -17,15 +17,6 @@ using evg::test::Box;
 
 constexpr double kDeg = M_PI / 180.0;
 
-// 128 x 128 x 32 cells of the real maps' 2 cm: 2.56 x 2.56 x 0.64 m.
-evg::GridSpec small_spec() {
-  evg::GridSpec s;
-  s.dims = {128, 128, 32};
-  s.cell_size = 0.02;
-  s.origin = {0.0, 0.0, -0.04};
-  return s;
-}
-
 // A floor, two walls meeting in a corner and four boxes of different sizes, at odd positions
 // so that their faces fall at every offset within a cell.
 std::vector<Box> room() {
@@ -54,8 +45,9 @@ Pose the_move() {
 TEST(RegisterKnownAnswer, RecoversAFiveCentimetreThreeDegreeMoveWithinTwoMillimetres) {
   const Pose move = the_move();
   const Vec3 seen(1.25, 1.25, 0.3);
-  const auto partial = evg::test::evidence_grid(small_spec(), room(), Pose::Identity(), seen, 1.1);
-  const auto working = evg::test::evidence_grid(small_spec(), room(), move);
+  const auto partial =
+      evg::test::evidence_grid(evg::test::small_room_spec(), room(), Pose::Identity(), seen, 1.1);
+  const auto working = evg::test::evidence_grid(evg::test::small_room_spec(), room(), move);
   const RegisterResult r =
       evg::mapper::register_grids(partial, working, Pose::Identity(), RegisterParams{});
   const auto cells = evg::mapper::occupied_cells_within(partial, seen, 5.0);
@@ -79,8 +71,10 @@ evg::DenseGrid<float> times(const evg::DenseGrid<float>& grid, float k) {
 TEST(RegisterKnownAnswer, AWorkingMapOfEightTimesTheEvidenceStillGivesTheMove) {
   const Pose move = the_move();
   const Vec3 seen(1.25, 1.25, 0.3);
-  const auto partial = evg::test::evidence_grid(small_spec(), room(), Pose::Identity(), seen, 1.1);
-  const auto working = times(evg::test::evidence_grid(small_spec(), room(), move), 8.0f);
+  const auto partial =
+      evg::test::evidence_grid(evg::test::small_room_spec(), room(), Pose::Identity(), seen, 1.1);
+  const auto working =
+      times(evg::test::evidence_grid(evg::test::small_room_spec(), room(), move), 8.0f);
   const auto cells = evg::mapper::occupied_cells_within(partial, seen, 5.0);
   RegisterParams normalised;
   const RegisterResult r =
@@ -96,9 +90,9 @@ TEST(RegisterKnownAnswer, AWorkingMapOfEightTimesTheEvidenceStillGivesTheMove) {
 }
 
 TEST(RegisterKnownAnswer, ScalingTheWorkingMapsEvidenceChangesNothing) {
-  const auto partial =
-      evg::test::evidence_grid(small_spec(), room(), Pose::Identity(), {1.25, 1.25, 0.3}, 1.1);
-  const auto working = evg::test::evidence_grid(small_spec(), room(), the_move());
+  const auto partial = evg::test::evidence_grid(evg::test::small_room_spec(), room(),
+                                                Pose::Identity(), {1.25, 1.25, 0.3}, 1.1);
+  const auto working = evg::test::evidence_grid(evg::test::small_room_spec(), room(), the_move());
   const RegisterParams p;
   const RegisterResult a = evg::mapper::register_grids(partial, working, Pose::Identity(), p);
   for (float k : {0.5f, 3.0f}) {
@@ -109,7 +103,8 @@ TEST(RegisterKnownAnswer, ScalingTheWorkingMapsEvidenceChangesNothing) {
 }
 
 TEST(RegisterKnownAnswer, TheIdentityStaysPut) {
-  const auto grid = evg::test::evidence_grid(small_spec(), room(), Pose::Identity());
+  const auto grid =
+      evg::test::evidence_grid(evg::test::small_room_spec(), room(), Pose::Identity());
   const RegisterResult r =
       evg::mapper::register_grids(grid, grid, Pose::Identity(), RegisterParams{});
   const auto cells = evg::mapper::occupied_cells_within(grid, {1.25, 1.25, 0.3}, 5.0);
@@ -118,8 +113,9 @@ TEST(RegisterKnownAnswer, TheIdentityStaysPut) {
 }
 
 TEST(RegisterKnownAnswer, TheInformationIsSymmetricAndTheCovarianceItsScaledInverse) {
-  const auto partial = evg::test::evidence_grid(small_spec(), room(), Pose::Identity());
-  const auto working = evg::test::evidence_grid(small_spec(), room(), the_move());
+  const auto partial =
+      evg::test::evidence_grid(evg::test::small_room_spec(), room(), Pose::Identity());
+  const auto working = evg::test::evidence_grid(evg::test::small_room_spec(), room(), the_move());
   const RegisterResult r =
       evg::mapper::register_grids(partial, working, Pose::Identity(), RegisterParams{});
   EXPECT_LT((r.information - r.information.transpose()).norm(), 1e-9 * r.information.norm());
@@ -131,7 +127,8 @@ TEST(RegisterKnownAnswer, TheInformationIsSymmetricAndTheCovarianceItsScaledInve
 }
 
 TEST(SelectSamples, TakesSurfaceCellsSeenFromFreeSpaceAndSpreadsThem) {
-  const auto grid = evg::test::evidence_grid(small_spec(), room(), Pose::Identity());
+  const auto grid =
+      evg::test::evidence_grid(evg::test::small_room_spec(), room(), Pose::Identity());
   RegisterParams p;
   p.samples = 2000;
   const std::vector<Vec3> s = evg::mapper::select_samples(grid, p);

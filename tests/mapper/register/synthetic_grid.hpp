@@ -15,6 +15,15 @@ struct Box {
   Vec3 lo, hi;
 };
 
+/// 128 x 128 x 32 cells of the real maps' 2 cm: 2.56 x 2.56 x 0.64 m.
+inline GridSpec small_room_spec() {
+  GridSpec s;
+  s.dims = {128, 128, 32};
+  s.cell_size = 0.02;
+  s.origin = {0.0, 0.0, -0.04};
+  return s;
+}
+
 /// Signed distance to a union of boxes [m], negative inside.
 inline double box_sdf(const std::vector<Box>& boxes, const Vec3& p) {
   double best = 1e9;

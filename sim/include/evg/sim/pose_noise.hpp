@@ -6,20 +6,10 @@
 #include <vector>
 
 #include "evg/io/dataset.hpp"
+#include "evg/io/pose_noise_spec.hpp"
 #include "evg/sim/traverse.hpp"
 
 namespace evg::sim {
-
-/// Parses a spec such as "jitter=0.01m,0.5deg,drift=0.002m,0.1deg" (also "none", or only some
-/// terms, e.g. "drift=0.2deg"). Lengths take m, cm or mm; angles deg or rad. Throws
-/// evg::InputError (file "--pose-noise", key = the offending term) naming the bad value.
-[[nodiscard]] io::PoseNoise parse_pose_noise(const std::string& spec);
-
-/// The spec parse_pose_noise() reads back to the same amounts, e.g. "jitter=0.01m,0.5deg".
-[[nodiscard]] std::string format_pose_noise(const io::PoseNoise& noise);
-
-/// Throws evg::InputError for a negative, non-finite or implausibly large amount.
-void validate_pose_noise(const io::PoseNoise& noise, const std::string& where = "--pose-noise");
 
 /// Reported T_world_rig per view (same order as `views`).
 /// Drift: a planar random walk started at zero at the first stop; before each later stop the

@@ -10,6 +10,7 @@
 #include "evg/core/progress.hpp"
 #include "evg/core/rig.hpp"
 #include "evg/evidence/sensor_model.hpp"
+#include "evg/io/dataset.hpp"
 #include "evg/map/map_builder.hpp"
 #include "evg/register/register.hpp"
 
@@ -31,12 +32,37 @@ struct StopRegistration {
   double seconds = 0;  ///< registration, samples and pyramid included [s]
 };
 
+/// What the odometry says about the motion from one stop to the next: with it, each stop's
+/// registration is a compromise between its evidence and the reported motion
+/// (RegisterParams::registration_sigma_m, MotionPrior).
+struct OdometryPrior {
+  /// One standard deviation of the reported motion's error from one stop to the next, at the
+  /// rig, world frame: x, y, z [m], roll, pitch, yaw [rad]. All zero: no prior (the weak
+  /// RegisterParams::prior_weight alone).
+  Vec6 sigma = Vec6::Zero();
+  /// The reported rig position of each view, in the order of the views [m].
+  std::vector<Vec3> rig_position;
+};
+
+/// The relative-motion sigma between consecutive stops of the stated noise model
+/// (docs/simulate.md): drift adds its step in x, y and yaw, the per-stop error twice (once per
+/// stop), the jitter twice averaged over a stop's `views_per_stop` views; no sigma below
+/// `floor_m` / `floor_rad` (a stated zero means "as good as the floor", not "exact").
+[[nodiscard]] Vec6 relative_stop_sigma(const io::PoseNoise& stated, std::size_t views_per_stop,
+                                       double floor_m = 1e-3, double floor_rad = 1e-3);
+
 struct RegisteredMap {
   DenseGrid<float> grid;                ///< every view, corrected, mapped as build_map_from_ranges
   std::vector<StopRegistration> stops;  ///< in the order the stops came
   std::vector<ViewRanges> corrected;    ///< the views' rays in the map's frame
   MapStats stats;                       ///< of the final map
 };
+
+/// The correction that moves a rig at `to` as `correction` moves one at `from`: the same shift
+/// and the same turn, about `to` instead of `from`. The stated drift model's error is a position
+/// error and a heading error about the rig's own axis (docs/simulate.md), so this, not the
+/// correction itself, is what the previous stop's correction says about the next stop.
+[[nodiscard]] Pose same_error_at(const Pose& correction, const Vec3& from, const Vec3& to);
 
 /// Moves a view's rays by `T` (origins and directions).
 [[nodiscard]] ViewRanges transformed(const ViewRanges& view, const Pose& T);
@@ -45,11 +71,15 @@ struct RegisteredMap {
 /// form one stop) stop by stop: the first stop is added as reported; each later stop's raw
 /// evidence is registered (`params`) against the raw evidence of the stops before it, starting
 /// from the previous stop's correction (the reported motion since then), and its rays are
-/// moved by the correction found. The returned grid maps every corrected view with `options`,
+/// moved by the correction found. With an `odometry` prior (sigma not zero), each registration
+/// starts instead from the previous stop's error carried to this stop's rig (same_error_at) and
+/// is pulled toward it by the odometry's stated error (MotionPrior, centred on the stop's first
+/// view's rig). The returned grid maps every corrected view with `options`,
 /// exactly as build_map_from_ranges() would. Throws evg::InputError for mismatched inputs.
 [[nodiscard]] RegisteredMap build_registered_map(
     const GridSpec& spec, const Rig& rig, const std::vector<ViewRanges>& views,
     const std::vector<int>& stop_of_view, const SensorModel& model, const MapOptions& options,
-    const RegisterParams& params, const ProgressFn& progress = {});
+    const RegisterParams& params, const ProgressFn& progress = {},
+    const OdometryPrior& odometry = {});
 
 }  // namespace evg::mapper

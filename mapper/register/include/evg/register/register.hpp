@@ -55,9 +55,13 @@ struct RegisterParams {
   Residual residual = Residual::kMatchPartial;
   int max_iterations = 25;  ///< Levenberg-Marquardt iterations per level [1]
   RobustLoss loss = RobustLoss::kHuber;
-  double loss_scale = 0.3;        ///< residual where the robust loss turns [probability]
-  double prior_weight = 0.01;     ///< pull toward the first guess, per sample: translation
-                                  ///< [1/m^2], rotation [1/(m^2)] at the samples' RMS radius
+  double loss_scale = 0.3;     ///< residual where the robust loss turns [probability]
+  double prior_weight = 0.01;  ///< pull toward the first guess, per sample: translation
+                               ///< [1/m^2], rotation [1/(m^2)] at the samples' RMS radius
+  /// With a MotionPrior: how far one registration is trusted along the direction its samples
+  /// fix best; weaker directions in proportion to their information. Chosen on the development
+  /// hallway (seed 1) from 4, 8, 15 and 40 mm (docs/registration.md) [m]
+  double registration_sigma_m = 0.008;
   double translation_eps = 1e-5;  ///< converged when a step moves less than this [m] ...
   double rotation_eps = 1e-5;     ///< ... and turns less than this [rad]
 
@@ -68,6 +72,17 @@ struct RegisterParams {
 
   /// Throws evg::InputError naming `where` and the bad key.
   void validate(const std::string& where = "register") const;
+};
+
+/// What is known of the first guess before the samples are scored: a Gaussian prior on the pose
+/// (e.g. the odometry's error since the last registered stop). With it, the registration is the
+/// information-weighted compromise of the samples (trusted to `registration_sigma_m`) and the
+/// first guess, solved in one cost, and `prior_weight` is not used.
+struct MotionPrior {
+  /// One standard deviation of the first guess's error per direction: x, y, z of `centre` [m],
+  /// roll, pitch, yaw [rad] (working frame); all must be positive.
+  Vec6 sigma = Vec6::Zero();
+  Vec3 centre = Vec3::Zero();  ///< where the translation is measured, partial frame (the rig) [m]
 };
 
 /// A direction the partial map does not fix.
@@ -143,10 +158,12 @@ struct PartialSamples {
 [[nodiscard]] PartialSamples prepare_samples(const DenseGrid<float>& partial,
                                              const RegisterParams& params);
 
-/// Registers prepared samples (partial frame) to a prepared working map from `T_init`.
+/// Registers prepared samples (partial frame) to a prepared working map from `T_init`, with the
+/// first guess's stated uncertainty when `prior` is given.
 [[nodiscard]] RegisterResult register_samples(const RegistrationTarget& target,
                                               const PartialSamples& samples, const Pose& T_init,
-                                              const RegisterParams& params);
+                                              const RegisterParams& params,
+                                              const MotionPrior* prior = nullptr);
 
 /// Checks the grids agree (cell size and dims; throws evg::InputError naming both names and
 /// both values), selects the samples, prepares the working map and registers.
