@@ -263,9 +263,10 @@ RegisterResult register_samples(const RegistrationTarget& target, const PartialS
       for (int k = 0; k < 6; ++k) A(k, k) += mu * std::max(H(k, k), 1e-6 * top);
       const Vec6 d = -A.ldlt().solve(g);
       const Pose T_new = apply_step(T, d, centre);
-      const double cost_new =
-          alpha * linearize(target, level, samples, T_new, centre, params, false).cost +
-          prior_term.cost(T_new);
+      // The trial is linearized whole: most steps are taken, and then it is the next `lin`
+      // (the cost is the same sum, with or without the Jacobian).
+      Linearization trial = linearize(target, level, samples, T_new, T_new * pivot, params, true);
+      const double cost_new = alpha * trial.cost + prior_term.cost(T_new);
       const double cost_now = alpha * lin.cost + prior_term.cost(T);
       // Coarse levels only need to bring the pose into the next level's basin.
       const double loose = level > 0 ? 0.05 * target.level(level).spec().cell_size : 0.0;
@@ -276,7 +277,7 @@ RegisterResult register_samples(const RegistrationTarget& target, const PartialS
         T = T_new;
         mu = std::max(mu / 3, 1e-9);
         centre = T * pivot;
-        lin = linearize(target, level, samples, T, centre, params, true);
+        lin = trial;
         if (small) {
           level_converged = true;
           break;

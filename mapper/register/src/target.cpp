@@ -99,7 +99,9 @@ double RegistrationTarget::probability(int l, const Vec3& p_working, Vec3* gradi
                                                      : cubic(l, p_working, gradient);
 }
 
-double RegistrationTarget::cubic(int l, const Vec3& p_working, Vec3* gradient) const {
+// The value always; the gradient's sums only when asked for (half the calls are cost-only).
+template <bool kGradient>
+double RegistrationTarget::cubic_sum(int l, const Vec3& p_working, Vec3* gradient) const {
   const DenseGrid<float>& g = levels_[std::size_t(l)];
   const GridSpec& s = g.spec();
   const Vec3 u = (p_working - s.origin) / s.cell_size - Vec3::Constant(0.5);
@@ -142,26 +144,36 @@ double RegistrationTarget::cubic(int l, const Vec3& p_working, Vec3* gradient) c
       if (inside) {
         const float* r = g.data() + s.linear(c0) + std::size_t(k) * sz + std::size_t(j) * sy;
         row = w[0][0] * r[0] + w[0][1] * r[1] + w[0][2] * r[2] + w[0][3] * r[3];
-        drow = d[0][0] * r[0] + d[0][1] * r[1] + d[0][2] * r[2] + d[0][3] * r[3];
+        if constexpr (kGradient)
+          drow = d[0][0] * r[0] + d[0][1] * r[1] + d[0][2] * r[2] + d[0][3] * r[3];
       } else {
         for (int i = 0; i < 4; ++i) {
           const CellIndex c = c0 + CellIndex(i, j, k);
           const double v = s.contains(c) ? g.at(c) : kUnknown;
           row += w[0][i] * v;
-          drow += d[0][i] * v;
+          if constexpr (kGradient) drow += d[0][i] * v;
         }
       }
       vy += w[1][j] * row;
-      gxy += w[1][j] * drow;
-      gyy += d[1][j] * row;
+      if constexpr (kGradient) {
+        gxy += w[1][j] * drow;
+        gyy += d[1][j] * row;
+      }
     }
     value += w[2][k] * vy;
-    gx += w[2][k] * gxy;
-    gy += w[2][k] * gyy;
-    gz += d[2][k] * vy;
+    if constexpr (kGradient) {
+      gx += w[2][k] * gxy;
+      gy += w[2][k] * gyy;
+      gz += d[2][k] * vy;
+    }
   }
-  if (gradient) *gradient = Vec3(gx, gy, gz) / s.cell_size;
+  if constexpr (kGradient) *gradient = Vec3(gx, gy, gz) / s.cell_size;
   return value;
+}
+
+double RegistrationTarget::cubic(int l, const Vec3& p_working, Vec3* gradient) const {
+  return gradient ? cubic_sum<true>(l, p_working, gradient)
+                  : cubic_sum<false>(l, p_working, nullptr);
 }
 
 double RegistrationTarget::trilinear(int l, const Vec3& p_working, Vec3* gradient) const {

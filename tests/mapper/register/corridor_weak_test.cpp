@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "evg/register/register.hpp"
-#include "synthetic_grid.hpp"
+#include "evg/testing/evidence_grid_synthetic.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 
 #include "evg/core/error.hpp"
 #include "evg/register/register.hpp"
-#include "synthetic_grid.hpp"
+#include "evg/testing/evidence_grid_synthetic.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "evg/register/register.hpp"
-#include "synthetic_grid.hpp"
+#include "evg/testing/evidence_grid_synthetic.hpp"
 
 namespace {
 

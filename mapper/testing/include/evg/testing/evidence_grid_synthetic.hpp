@@ -1,5 +1,5 @@
 #pragma once
-// Analytic evidence grids for the registration tests: a floor, walls and boxes as a signed
+// Analytic evidence grids for registration tests and benchmarks: a floor, walls and boxes as a signed
 // distance, turned into log-odds as a sensor would leave them (a peak at the surface, empty
 // in front, unknown deep inside), evaluated at every cell centre of a grid whose world holds
 // the scene moved by T_world_scene.
