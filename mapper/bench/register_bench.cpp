@@ -71,7 +71,7 @@ void BM_RegisterSamples(benchmark::State& state) {
     r = evg::mapper::register_samples(target, samples, Pose::Identity(), params);
     benchmark::DoNotOptimize(r.cost);
   }
-  state.counters["iterations"] = r.iterations;
+  state.counters["lm_iterations"] = r.iterations;
   state.counters["converged"] = r.converged;
   state.counters["samples"] = double(r.samples);
   state.counters["worst_mm"] =
