@@ -23,33 +23,12 @@ evg::GridSpec full_spec() {
   return s;
 }
 
-// The known-answer test's room (tests/mapper/register/register_known_answer_test.cpp): a
-// floor, two walls in a corner and four boxes with faces at every offset within a cell, in
-// the corner of the full-size grid, so that the working map has the real maps' strides.
-std::vector<Box> room() {
-  std::vector<Box> boxes = {{{-10, -10, -1}, {10, 10, 0}},    {{0.4, 0.4, 0}, {0.5, 4.7, 1.1}},
-                            {{0.4, 4.6, 0}, {4.7, 4.7, 1.1}}, {{1.5, 1.2, 0}, {2.1, 1.6, 0.5}},
-                            {{3.0, 2.5, 0}, {3.4, 3.3, 0.8}}, {{2.2, 3.5, 0}, {2.5, 3.8, 0.3}},
-                            {{3.8, 1.0, 0}, {4.0, 1.2, 1.1}}};
-  for (Box& b : boxes) {
-    b.lo = 0.5 * b.lo + Vec3(0.013, 0.007, 0.0);
-    b.hi = 0.5 * b.hi + Vec3(0.013, 0.007, 0.0);
-  }
-  return boxes;
-}
+// The known-answer test's room (tests/mapper/register/register_known_answer_test.cpp) in the
+// corner of the full-size grid, so that the working map has the real maps' strides.
+std::vector<Box> room() { return evg::test::corner_room(); }
+Pose the_move() { return evg::test::corner_room_move(); }
 
 const Vec3 kSeen(1.25, 1.25, 0.3);
-
-// 5 cm and 3 degrees, turning about the middle of the room.
-Pose the_move() {
-  const Vec3 centre(1.28, 1.28, 0.3);
-  Pose R = Pose::Identity();
-  R.linear() =
-      Eigen::AngleAxisd(3 * M_PI / 180, Vec3(0.2, 0.3, 1.0).normalized()).toRotationMatrix();
-  Pose T = Eigen::Translation3d(centre) * R * Eigen::Translation3d(-centre);
-  T.translation() += Vec3(0.03, -0.035, 0.0166);
-  return T;
-}
 
 struct Pair {
   evg::DenseGrid<float> partial, working;

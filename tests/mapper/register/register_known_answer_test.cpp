@@ -15,32 +15,8 @@ using evg::mapper::RegisterParams;
 using evg::mapper::RegisterResult;
 using evg::test::Box;
 
-constexpr double kDeg = M_PI / 180.0;
-
-// A floor, two walls meeting in a corner and four boxes of different sizes, at odd positions
-// so that their faces fall at every offset within a cell.
-std::vector<Box> room() {
-  std::vector<Box> boxes = {{{-10, -10, -1}, {10, 10, 0}},    {{0.4, 0.4, 0}, {0.5, 4.7, 1.1}},
-                            {{0.4, 4.6, 0}, {4.7, 4.7, 1.1}}, {{1.5, 1.2, 0}, {2.1, 1.6, 0.5}},
-                            {{3.0, 2.5, 0}, {3.4, 3.3, 0.8}}, {{2.2, 3.5, 0}, {2.5, 3.8, 0.3}},
-                            {{3.8, 1.0, 0}, {4.0, 1.2, 1.1}}};
-  for (Box& b : boxes) {
-    b.lo = 0.5 * b.lo + Vec3(0.013, 0.007, 0.0);
-    b.hi = 0.5 * b.hi + Vec3(0.013, 0.007, 0.0);
-  }
-  return boxes;
-}
-
-// 5 cm and 3 degrees, turning about the middle of the grid.
-Pose the_move() {
-  const Vec3 centre(1.28, 1.28, 0.3);
-  const Vec3 axis = Vec3(0.2, 0.3, 1.0).normalized();
-  Pose R = Pose::Identity();
-  R.linear() = Eigen::AngleAxisd(3 * kDeg, axis).toRotationMatrix();
-  Pose T = Eigen::Translation3d(centre) * R * Eigen::Translation3d(-centre);
-  T.translation() += Vec3(0.03, -0.035, 0.0166);
-  return T;
-}
+std::vector<Box> room() { return evg::test::corner_room(); }
+Pose the_move() { return evg::test::corner_room_move(); }
 
 TEST(RegisterKnownAnswer, RecoversAFiveCentimetreThreeDegreeMoveWithinTwoMillimetres) {
   const Pose move = the_move();

@@ -1,13 +1,15 @@
 #pragma once
-// Analytic evidence grids for registration tests and benchmarks: a floor, walls and boxes as a signed
-// distance, turned into log-odds as a sensor would leave them (a peak at the surface, empty
+// Analytic evidence grids for registration tests and benchmarks: a floor, walls and boxes as a
+// signed distance, turned into log-odds as a sensor would leave them (a peak at the surface, empty
 // in front, unknown deep inside), evaluated at every cell centre of a grid whose world holds
 // the scene moved by T_world_scene.
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "evg/core/grid.hpp"
+#include "evg/core/pose.hpp"
 
 namespace evg::test {
 
@@ -22,6 +24,31 @@ inline GridSpec small_room_spec() {
   s.cell_size = 0.02;
   s.origin = {0.0, 0.0, -0.04};
   return s;
+}
+
+/// A floor, two walls meeting in a corner and five boxes of different sizes, at odd positions
+/// so that their faces fall at every offset within a cell; about 2.4 m across.
+inline std::vector<Box> corner_room() {
+  std::vector<Box> boxes = {{{-10, -10, -1}, {10, 10, 0}},    {{0.4, 0.4, 0}, {0.5, 4.7, 1.1}},
+                            {{0.4, 4.6, 0}, {4.7, 4.7, 1.1}}, {{1.5, 1.2, 0}, {2.1, 1.6, 0.5}},
+                            {{3.0, 2.5, 0}, {3.4, 3.3, 0.8}}, {{2.2, 3.5, 0}, {2.5, 3.8, 0.3}},
+                            {{3.8, 1.0, 0}, {4.0, 1.2, 1.1}}};
+  for (Box& b : boxes) {
+    b.lo = 0.5 * b.lo + Vec3(0.013, 0.007, 0.0);
+    b.hi = 0.5 * b.hi + Vec3(0.013, 0.007, 0.0);
+  }
+  return boxes;
+}
+
+/// The corner room's known answer: 5 cm and 3 degrees, turning about its middle.
+inline Pose corner_room_move() {
+  const Vec3 centre(1.28, 1.28, 0.3);
+  Pose R = Pose::Identity();
+  R.linear() = Eigen::AngleAxisd(3 * 3.14159265358979323846 / 180, Vec3(0.2, 0.3, 1.0).normalized())
+                   .toRotationMatrix();
+  Pose T = Eigen::Translation3d(centre) * R * Eigen::Translation3d(-centre);
+  T.translation() += Vec3(0.03, -0.035, 0.0166);
+  return T;
 }
 
 /// Signed distance to a union of boxes [m], negative inside.
