@@ -146,7 +146,6 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
     std::size_t fewest = views.size();
     for (const auto& [stop, n] : views_of_stop) fewest = std::min(fewest, n);
     odometry.sigma = mapper::relative_stop_sigma(stated, fewest);
-    if (odometry.sigma == mapper::Vec6::Zero()) odometry.rig_position.clear();
     std::fprintf(stderr,
                  "odometry prior per stop: %.1f %.1f %.1f mm, %.2f %.2f %.2f deg; a registration "
                  "trusted to %.1f mm\n",
