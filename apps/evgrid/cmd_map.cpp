@@ -31,7 +31,8 @@ struct MapArgs {
   std::string dataset_dir, out, model_path, views, save_model, ranges, calibration, poses_out;
   bool register_stops = false;
   std::string residual = "match";
-  std::string odometry_noise;  ///< with --register: the stated odometry noise spec
+  std::string odometry_noise;     ///< with --register: the stated odometry noise spec
+  io::PoseNoise odometry_stated;  ///< odometry_noise parsed (run_map, before any work)
   double registration_sigma = mapper::RegisterParams{}.registration_sigma_m;
   float normalise = mapper::RegisterParams{}.normalised_log_odds;
   std::string prior_probe = "off";
@@ -137,7 +138,6 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
   params.validate("--normalise");
   mapper::OdometryPrior odometry;
   if (!a.odometry_noise.empty()) {
-    const io::PoseNoise stated = io::parse_pose_noise(a.odometry_noise, "--odometry-noise");
     std::map<int, std::size_t> views_of_stop;
     for (std::size_t v : views) {
       ++views_of_stop[dataset.views[v].stop];
@@ -145,7 +145,7 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
     }
     std::size_t fewest = views.size();
     for (const auto& [stop, n] : views_of_stop) fewest = std::min(fewest, n);
-    odometry.sigma = mapper::relative_stop_sigma(stated, fewest);
+    odometry.sigma = mapper::relative_stop_sigma(a.odometry_stated, fewest);
     std::fprintf(stderr,
                  "odometry prior per stop: %.1f %.1f %.1f mm, %.2f %.2f %.2f deg; a registration "
                  "trusted to %.1f mm\n",
@@ -195,11 +195,12 @@ void run_map(const MapArgs& a) {
     throw InputError("", 0, "--poses-out", "needs --register");
   if (!a.odometry_noise.empty() && !a.register_stops)
     throw InputError("", 0, "--odometry-noise", "needs --register");
-  if (!a.odometry_noise.empty()) (void)io::parse_pose_noise(a.odometry_noise, "--odometry-noise");
   if (!(a.registration_sigma > 0 && a.registration_sigma < 10))
     throw InputError("", 0, "--registration-sigma",
                      "must be in (0, 10) m, got " + std::to_string(a.registration_sigma));
   MapArgs args = a;
+  if (!args.odometry_noise.empty())
+    args.odometry_stated = io::parse_pose_noise(args.odometry_noise, "--odometry-noise");
   if (args.register_stops && args.poses_out.empty()) {
     const std::string::size_type dot = args.out.rfind('.');
     args.poses_out = (dot == std::string::npos || args.out.find('/', dot) != std::string::npos

@@ -13,7 +13,6 @@ namespace {
 
 using evg::Pose;
 using evg::Vec3;
-using evg::test::Box;
 
 evg::GridSpec full_spec() {
   evg::GridSpec s;
@@ -23,11 +22,8 @@ evg::GridSpec full_spec() {
   return s;
 }
 
-// The known-answer test's room (tests/mapper/register/register_known_answer_test.cpp) in the
-// corner of the full-size grid, so that the working map has the real maps' strides.
-std::vector<Box> room() { return evg::test::corner_room(); }
-Pose the_move() { return evg::test::corner_room_move(); }
-
+// The known-answer test's corner room sits in the corner of the full-size grid, so that the
+// working map has the real maps' strides.
 const Vec3 kSeen(1.25, 1.25, 0.3);
 
 struct Pair {
@@ -35,8 +31,10 @@ struct Pair {
 };
 
 const Pair& pair() {
-  static const Pair p{evg::test::evidence_grid(full_spec(), room(), Pose::Identity(), kSeen, 1.1),
-                      evg::test::evidence_grid(full_spec(), room(), the_move())};
+  static const Pair p{
+      evg::test::evidence_grid(full_spec(), evg::test::corner_room(), Pose::Identity(), kSeen, 1.1),
+      evg::test::evidence_grid(full_spec(), evg::test::corner_room(),
+                               evg::test::corner_room_move())};
   return p;
 }
 
@@ -53,8 +51,8 @@ void BM_RegisterSamples(benchmark::State& state) {
   state.counters["lm_iterations"] = r.iterations;
   state.counters["converged"] = r.converged;
   state.counters["samples"] = double(r.samples);
-  state.counters["worst_mm"] =
-      1e3 * evg::mapper::worst_displacement(r.T_working_partial, the_move(), cells);
+  state.counters["worst_mm"] = 1e3 * evg::mapper::worst_displacement(
+                                         r.T_working_partial, evg::test::corner_room_move(), cells);
 }
 BENCHMARK(BM_RegisterSamples)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "evg/io/pose_noise_spec.hpp"
 #include "evg/sim/simulate_random.hpp"
 
 namespace evg::sim {

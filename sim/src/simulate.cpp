@@ -12,6 +12,7 @@
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/io/image_io.hpp"
+#include "evg/io/pose_noise_spec.hpp"
 #include "evg/sim/contact_sheet.hpp"
 #include "evg/sim/pose_noise.hpp"
 #include "evg/sim/truth.hpp"

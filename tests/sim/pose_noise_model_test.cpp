@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "evg/core/error.hpp"
+#include "evg/io/pose_noise_spec.hpp"
 #include "evg/sim/pose_noise.hpp"
 
 namespace evg::sim {

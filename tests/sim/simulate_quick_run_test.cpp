@@ -10,6 +10,7 @@
 #include "evg/io/dataset.hpp"
 #include "evg/io/grid_io.hpp"
 #include "evg/io/image_io.hpp"
+#include "evg/io/pose_noise_spec.hpp"
 #include "evg/sim/pose_noise.hpp"
 #include "evg/sim/simulate.hpp"
 #include "evg/test/temp_dir.hpp"

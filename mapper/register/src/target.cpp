@@ -63,46 +63,10 @@ void blur_axis(DenseGrid<float>& g, int axis) {
   });
 }
 
-}  // namespace
-
-float median_positive_log_odds(const DenseGrid<float>& grid) {
-  std::vector<float> v;
-  for (std::size_t i = 0; i < grid.size(); ++i)
-    if (grid[i] > 0.0f) v.push_back(grid[i]);
-  if (v.empty()) return 0.0f;
-  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-RegistrationTarget::RegistrationTarget(const DenseGrid<float>& working,
-                                       const RegisterParams& params) {
-  params.validate();
-  working.spec().validate("working grid");
-  spec_ = working.spec();
-  interpolation_ = params.interpolation;
-  if (params.normalised_log_odds > 0) {
-    const float median = median_positive_log_odds(working);
-    if (median > 0) log_odds_scale_ = params.normalised_log_odds / median;
-  }
-  levels_.push_back(probability_level(working, float(log_odds_scale_)));
-  for (int l = 1; l < params.levels; ++l) {
-    DenseGrid<float> next = max_pool(levels_.back());
-    if (params.blur_coarse)
-      for (int a = 0; a < 3; ++a) blur_axis(next, a);
-    levels_.push_back(std::move(next));
-  }
-}
-
-double RegistrationTarget::probability(int l, const Vec3& p_working, Vec3* gradient) const {
-  return interpolation_ == Interpolation::kTrilinear ? trilinear(l, p_working, gradient)
-                                                     : cubic(l, p_working, gradient);
-}
-
 // The value always; the gradient's sums only when asked for (half the calls are cost-only).
 template <bool kGradient>
-double RegistrationTarget::cubic_sum(int l, const Vec3& p_working, Vec3* gradient) const {
-  const DenseGrid<float>& g = levels_[std::size_t(l)];
+double cubic_sum(const DenseGrid<float>& g, bool catmull_rom, const Vec3& p_working,
+                 Vec3* gradient) {
   const GridSpec& s = g.spec();
   const Vec3 u = (p_working - s.origin) / s.cell_size - Vec3::Constant(0.5);
   const Vec3 base = u.array().floor();
@@ -110,7 +74,6 @@ double RegistrationTarget::cubic_sum(int l, const Vec3& p_working, Vec3* gradien
   const CellIndex c0 = base.cast<int>() - CellIndex::Ones();  // first of the 4 nodes per axis
   // Per axis, the cubic's weights over the 4 nodes and their derivatives.
   double w[3][4], d[3][4];
-  const bool catmull_rom = interpolation_ == Interpolation::kCatmullRom;
   for (int a = 0; a < 3; ++a) {
     const double x = t[a], x2 = x * x, x3 = x2 * x, m = 1 - x;
     if (catmull_rom) {  // interpolating: the value at a centre is the cell's own
@@ -171,9 +134,47 @@ double RegistrationTarget::cubic_sum(int l, const Vec3& p_working, Vec3* gradien
   return value;
 }
 
+}  // namespace
+
+float median_positive_log_odds(const DenseGrid<float>& grid) {
+  std::vector<float> v;
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    if (grid[i] > 0.0f) v.push_back(grid[i]);
+  if (v.empty()) return 0.0f;
+  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+RegistrationTarget::RegistrationTarget(const DenseGrid<float>& working,
+                                       const RegisterParams& params) {
+  params.validate();
+  working.spec().validate("working grid");
+  spec_ = working.spec();
+  interpolation_ = params.interpolation;
+  if (params.normalised_log_odds > 0) {
+    const float median = median_positive_log_odds(working);
+    if (median > 0) log_odds_scale_ = params.normalised_log_odds / median;
+  }
+  levels_.push_back(probability_level(working, float(log_odds_scale_)));
+  for (int l = 1; l < params.levels; ++l) {
+    DenseGrid<float> next = max_pool(levels_.back());
+    if (params.blur_coarse)
+      for (int a = 0; a < 3; ++a) blur_axis(next, a);
+    levels_.push_back(std::move(next));
+  }
+}
+
+double RegistrationTarget::probability(int l, const Vec3& p_working, Vec3* gradient) const {
+  return interpolation_ == Interpolation::kTrilinear ? trilinear(l, p_working, gradient)
+                                                     : cubic(l, p_working, gradient);
+}
+
 double RegistrationTarget::cubic(int l, const Vec3& p_working, Vec3* gradient) const {
-  return gradient ? cubic_sum<true>(l, p_working, gradient)
-                  : cubic_sum<false>(l, p_working, nullptr);
+  const DenseGrid<float>& g = levels_[std::size_t(l)];
+  const bool catmull_rom = interpolation_ == Interpolation::kCatmullRom;
+  return gradient ? cubic_sum<true>(g, catmull_rom, p_working, gradient)
+                  : cubic_sum<false>(g, catmull_rom, p_working, nullptr);
 }
 
 double RegistrationTarget::trilinear(int l, const Vec3& p_working, Vec3* gradient) const {

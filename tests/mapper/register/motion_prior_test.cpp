@@ -1,6 +1,7 @@
-// A motion prior weighs the first guess's stated error against the samples: a vague one
-// leaves the registration as it was, a tight one holds the first guess, and its translation is
-// measured at its own centre (the rig), not at the samples' centroid.
+// A motion prior weighs the first guess's stated error against the samples (the known-answer
+// test's corner room, where every direction is fixed): a vague one leaves the registration as
+// it was, a tight one holds the first guess, and its translation is measured at its own centre
+// (the rig), not at the samples' centroid.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -17,19 +18,8 @@ using evg::Vec3;
 using evg::mapper::MotionPrior;
 using evg::mapper::RegisterParams;
 using evg::mapper::RegisterResult;
-using evg::test::Box;
 
 constexpr double kDeg = M_PI / 180.0;
-
-// A floor, a corner of two walls and three boxes: every direction is fixed.
-std::vector<Box> room() {
-  return {{{-10, -10, -1}, {10, 10, 0}},
-          {{0.2, 0.2, 0}, {0.25, 2.35, 0.55}},
-          {{0.2, 2.3, 0}, {2.35, 2.35, 0.55}},
-          {{0.763, 0.607, 0}, {1.063, 0.807, 0.25}},
-          {{1.513, 1.257, 0}, {1.713, 1.657, 0.4}},
-          {{1.913, 0.507, 0}, {2.013, 0.607, 0.55}}};
-}
 
 struct Pair {
   evg::DenseGrid<float> partial, working;
@@ -40,9 +30,10 @@ const Vec3 kSeen(1.25, 1.25, 0.3);
 
 Pair the_pair(const Pose& truth) {
   Pair p;
-  p.partial =
-      evg::test::evidence_grid(evg::test::small_room_spec(), room(), Pose::Identity(), kSeen, 1.1);
-  p.working = evg::test::evidence_grid(evg::test::small_room_spec(), room(), truth);
+  p.partial = evg::test::evidence_grid(evg::test::small_room_spec(), evg::test::corner_room(),
+                                       Pose::Identity(), kSeen, 1.1);
+  p.working =
+      evg::test::evidence_grid(evg::test::small_room_spec(), evg::test::corner_room(), truth);
   p.cells = evg::mapper::occupied_cells_within(p.partial, kSeen, 5.0);
   return p;
 }

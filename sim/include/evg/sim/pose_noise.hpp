@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "evg/io/dataset.hpp"
-#include "evg/io/pose_noise_spec.hpp"
 #include "evg/sim/traverse.hpp"
 
 namespace evg::sim {

@@ -132,8 +132,6 @@ class RegistrationTarget {
 
  private:
   double cubic(int l, const Vec3& p_working, Vec3* gradient) const;
-  template <bool kGradient>
-  double cubic_sum(int l, const Vec3& p_working, Vec3* gradient) const;
   double trilinear(int l, const Vec3& p_working, Vec3* gradient) const;
 
   GridSpec spec_;
