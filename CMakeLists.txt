@@ -23,6 +23,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenImageIO REQUIRED)
+find_package(PNG REQUIRED)  # written directly: OpenImageIO does not expose zlib's strategy
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(core)

@@ -1,6 +1,7 @@
 // Procedural solid textures: each pattern is a function of the world point, so a surface's
 // colour does not depend on how it was triangulated and the truth sees the rendered albedo.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "evg/core/error.hpp"
@@ -11,6 +12,7 @@ namespace evg::sim {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
+const Vec3 kWoodCentre(-31.7, -23.3, 11.9);  // far away: rings look like near-straight streaks
 
 double clamp01(double t) { return std::min(1.0, std::max(0.0, t)); }
 
@@ -28,17 +30,69 @@ double carpet(const Vec3& p, double scale) { return 0.5 + 2.0 * (value_noise(p /
 double wood(const Vec3& p, const Vec3& axis, double scale) {
   const double along = p.dot(axis);
   const Vec3 across = p - along * axis;
-  const Vec3 centre(-31.7, -23.3, 11.9);  // far away: rings look like near-straight streaks
-  const Vec3 c_across = centre - centre.dot(axis) * axis;
+  const Vec3 c_across = kWoodCentre - kWoodCentre.dot(axis) * axis;
   const double r = (across - c_across).norm();
   const Vec3 stretched = across / (4.0 * scale) + axis * (along / (48.0 * scale));
-  const double ring = r / scale + 2.5 * fractal_noise(stretched, 3);
-  const double streak = 0.5 + 0.5 * std::sin(kTwoPi * ring);
   const Vec3 fibre_p = across / (0.4 * scale) + axis * (along / (12.0 * scale));
-  return 0.75 * streak * streak + 0.25 * value_noise(fibre_p);
+  // The ring's three octaves and the fibre in one four-lane call.
+  const std::array<double, 4> n =
+      value_noise4({octave_point(stretched, 0), octave_point(stretched, 1),
+                    octave_point(stretched, 2), fibre_p});
+  const double ring = r / scale + 2.5 * fractal_of(n, 3);
+  const double streak = 0.5 + 0.5 * std::sin(kTwoPi * ring);
+  return 0.75 * streak * streak + 0.25 * n[3];
 }
 
-double leaf(const Vec3& p, double scale) { return fractal_noise(p / scale, 3); }
+/// wood() at four points (a pixel's footprint samples), each lane its arithmetic in its order:
+/// the four divisions, roots and noise lookups of a stage overlap instead of waiting in turn.
+std::array<double, 4> wood4(const std::array<Vec3, 4>& p, const Vec3& axis, double scale) {
+  const Vec3 c_across = kWoodCentre - kWoodCentre.dot(axis) * axis;
+  std::array<Vec3, 4> octave[3], fibre;
+  std::array<double, 4> r;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double along = p[k].dot(axis);
+    const Vec3 across = p[k] - along * axis;
+    r[k] = (across - c_across).norm();
+    const Vec3 stretched = across / (4.0 * scale) + axis * (along / (48.0 * scale));
+    for (int o = 0; o < 3; ++o) octave[o][k] = octave_point(stretched, o);
+    fibre[k] = across / (0.4 * scale) + axis * (along / (12.0 * scale));
+  }
+  const std::array<double, 4> n0 = value_noise4(octave[0]), n1 = value_noise4(octave[1]),
+                              n2 = value_noise4(octave[2]), nf = value_noise4(fibre);
+  std::array<double, 4> out;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double ring = r[k] / scale + 2.5 * fractal_of({n0[k], n1[k], n2[k], 0.0}, 3);
+    const double streak = 0.5 + 0.5 * std::sin(kTwoPi * ring);
+    out[k] = 0.75 * streak * streak + 0.25 * nf[k];
+  }
+  return out;
+}
+
+double leaf(const Vec3& p, double scale) {
+  const Vec3 q = p / scale;
+  return fractal_of(value_noise4({octave_point(q, 0), octave_point(q, 1), octave_point(q, 2),
+                                  octave_point(q, 2)}),
+                    3);
+}
+
+std::array<double, 4> leaf4(const std::array<Vec3, 4>& p, double scale) {
+  std::array<Vec3, 4> octave[3];
+  for (std::size_t k = 0; k < 4; ++k)
+    for (int o = 0; o < 3; ++o) octave[o][k] = octave_point(p[k] / scale, o);
+  const std::array<double, 4> n0 = value_noise4(octave[0]), n1 = value_noise4(octave[1]),
+                              n2 = value_noise4(octave[2]);
+  std::array<double, 4> out;
+  for (std::size_t k = 0; k < 4; ++k) out[k] = fractal_of({n0[k], n1[k], n2[k], 0.0}, 3);
+  return out;
+}
+
+std::array<double, 4> carpet4(const std::array<Vec3, 4>& p, double scale) {
+  const std::array<double, 4> n =
+      value_noise4({p[0] / scale, p[1] / scale, p[2] / scale, p[3] / scale});
+  std::array<double, 4> out;
+  for (std::size_t k = 0; k < 4; ++k) out[k] = 0.5 + 2.0 * (n[k] - 0.5);
+  return out;
+}
 
 double checker(const Vec3& p, double scale) {
   const Vec3 q = (p / scale).array().floor();
@@ -117,6 +171,35 @@ Vec3 surface_albedo(const World& world, const Material& m, const Vec3& p_world,
   // A small tolerance keeps vertical faces (normal z ~ 0 up to rounding) on the lit side.
   if (normal_world.z() < -0.1) c *= m.underside;
   return c;
+}
+
+std::array<Vec3, 4> surface_albedo4(const World& world, const Material& m,
+                                    const std::array<Vec3, 4>& p_world, const Vec3& normal_world,
+                                    const std::array<Eigen::Vector2f, 4>& uv) {
+  std::array<double, 4> t;
+  switch (m.pattern) {
+    case Pattern::kCarpet:
+      t = carpet4(p_world, m.scale_m);
+      break;
+    case Pattern::kWoodGrain:
+      t = wood4(p_world, m.grain_axis, m.scale_m);
+      break;
+    case Pattern::kLeaf:
+      t = leaf4(p_world, m.scale_m);
+      break;
+    default: {
+      std::array<Vec3, 4> out;
+      for (std::size_t k = 0; k < 4; ++k)
+        out[k] = surface_albedo(world, m, p_world[k], normal_world, uv[k]);
+      return out;
+    }
+  }
+  std::array<Vec3, 4> out;
+  for (std::size_t k = 0; k < 4; ++k) {
+    out[k] = blend(m, t[k]);
+    if (normal_world.z() < -0.1) out[k] *= m.underside;
+  }
+  return out;
 }
 
 }  // namespace evg::sim

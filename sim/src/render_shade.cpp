@@ -93,13 +93,18 @@ SurfacePoint Shader::surface(const Vec3f& origin, const Vec3f& dir, float t, con
   }
   const Vec3f dpdx = footprint_axis(origin, s.p_world, s.normal, ray_dx);
   const Vec3f dpdy = footprint_axis(origin, s.p_world, s.normal, ray_dy);
-  Vec3f sum = Vec3f::Zero();
-  for (const auto& o : kFootprintSamples) {
+  std::array<Vec3, 4> points;
+  std::array<Eigen::Vector2f, 4> uvs;
+  for (std::size_t k = 0; k < kFootprintSamples.size(); ++k) {
+    const auto& o = kFootprintSamples[k];
     const Vec3f dp = o[0] * dpdx + o[1] * dpdy;
-    const Eigen::Vector2f uv_s =
-        mesh.uvs.empty() ? uv : Eigen::Vector2f(uv + uv_offset(mesh, prim, dp));
-    sum += albedo_at(world_, m, s.p_world + dp, s.normal, uv_s);
+    uvs[k] = mesh.uvs.empty() ? uv : Eigen::Vector2f(uv + uv_offset(mesh, prim, dp));
+    points[k] = (s.p_world + dp).cast<double>();
   }
+  const std::array<Vec3, 4> albedo =
+      surface_albedo4(world_, m, points, s.normal.cast<double>(), uvs);
+  Vec3f sum = Vec3f::Zero();
+  for (const Vec3& a : albedo) sum += a.cast<float>();
   s.albedo = sum / float(kFootprintSamples.size());
   return s;
 }

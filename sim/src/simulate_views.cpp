@@ -80,14 +80,14 @@ ImageU8 render_view(const Renderer& renderer, const RunPlan& plan, std::size_t v
     rc.noise_seed = derive_seed(plan.options.seed, {kStreamSensorNoise, v, c});
     RenderedImages r = renderer.render(rc, T_world_projector, scene.projector);
     if (!record.textured.empty()) {
-      io::write_png(root + "/" + record.textured[c], r.textured);
+      io::write_png(root + "/" + record.textured[c], r.textured, io::PngContent::kCameraImage);
       image_done();
     }
-    io::write_png(root + "/" + record.plain[c], r.plain);
+    io::write_png(root + "/" + record.plain[c], r.plain, io::PngContent::kCameraImage);
     image_done();
     io::write_exr(root + "/" + truth.depth[c], r.depth);
-    io::write_png(root + "/" + truth.material[c], r.material);
-    io::write_png16(root + "/" + truth.instance[c], r.instance);
+    io::write_png(root + "/" + truth.material[c], r.material, io::PngContent::kLabels);
+    io::write_png16(root + "/" + truth.instance[c], r.instance, io::PngContent::kLabels);
     ObservedParams marking;  // rays that hit nothing see across the whole grid
     marking.max_range_m = (scene.grid.max_corner() - scene.grid.origin).norm();
     (void)mark_observed(observed, cam.model, rc.T_world_camera, r.depth, marking);

@@ -4,5 +4,5 @@ evg_test(core_tests
 evg_test(io_tests
   SOURCES grid_io_test.cpp dataset_io_test.cpp image_io_test.cpp calibration_io_test.cpp
           ranges_io_roundtrip_test.cpp staged_output_test.cpp read_limits_test.cpp
-          fuzz_regressions_test.cpp read_from_memory_test.cpp
-  LIBS evg::io evg::test_support)
+          fuzz_regressions_test.cpp read_from_memory_test.cpp png_writer_test.cpp
+  LIBS evg::io evg::test_support ZLIB::ZLIB)

@@ -1,7 +1,9 @@
 // Procedural materials: the statistics that matter to stereo, and image sampling.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "evg/core/error.hpp"
 #include "evg/sim/scene_noise.hpp"
@@ -71,6 +73,67 @@ TEST(Noise, ValueNoiseIsBoundedDeterministicAndContinuous) {
     EXPECT_NEAR(v, value_noise(p + Vec3::Constant(1e-6)), 1e-4);
   }
   EXPECT_NE(value_noise(Vec3(0.5, 0.5, 0.5)), value_noise(Vec3(1.5, 0.5, 0.5)));
+}
+
+// The four-lane kernel against the scalar reference, bit for bit: negative and integral
+// coordinates, lattice-cell edges, and points beyond 2^51 (which take the scalar path).
+TEST(Noise, FourLanesEqualTheScalarBitForBit) {
+  std::vector<Vec3> points;
+  HashRandom r(42);
+  for (int i = 0; i < 4000; ++i)
+    points.emplace_back(r.uniform(-3e4, 3e4), r.uniform(-50, 50), r.uniform(-1, 1) * r.uniform());
+  for (double v : {0.0, -0.0, 1.0, -1.0, 0.5, -1e-300, 2147483647.5, -2147483648.5, 4294967296.0})
+    points.emplace_back(v, -v, v + 0.25);
+  points.emplace_back(3e15, 1.5, -2.5);  // beyond 2^51
+  points.emplace_back(-7e15, 1e16, 0.25);
+  while (points.size() % 4) points.emplace_back(0.1, 0.2, 0.3);
+  for (std::size_t i = 0; i < points.size(); i += 4) {
+    const std::array<Vec3, 4> p{points[i], points[i + 1], points[i + 2], points[i + 3]};
+    const std::array<double, 4> v = value_noise4(p);
+    for (std::size_t k = 0; k < 4; ++k) ASSERT_EQ(v[k], value_noise(p[k])) << p[k].transpose();
+  }
+}
+
+// What wood and leaf rely on: the fractal from four-lane octaves is fractal_noise() exactly.
+TEST(Noise, FractalFromFourLanesIsTheFractal) {
+  HashRandom r(7);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p(r.uniform(-500, 500), r.uniform(-500, 500), r.uniform(-5, 5));
+    for (int octaves = 1; octaves <= 4; ++octaves) {
+      std::array<Vec3, 4> q;
+      for (int o = 0; o < 4; ++o) q[std::size_t(o)] = octave_point(p, o);
+      ASSERT_EQ(fractal_of(value_noise4(q), octaves), fractal_noise(p, octaves)) << octaves;
+    }
+  }
+}
+
+// The footprint kernel against one point at a time, bit for bit, for every pattern, on a
+// face seen from above and on one seen from below (the underside factor).
+TEST(Materials, FourFootprintSamplesEqualOneAtATime) {
+  World w;
+  w.textures.push_back(ImageU8(8, 8, 3));
+  for (std::size_t i = 0; i < w.textures[0].data.size(); ++i)
+    w.textures[0].data[i] = std::uint8_t(i * 31);
+  HashRandom r(3);
+  for (Pattern p : {Pattern::kPaint, Pattern::kCarpet, Pattern::kWoodGrain, Pattern::kLeaf,
+                    Pattern::kChecker, Pattern::kImage}) {
+    Material m = make(p, 0.008, 0.4);
+    m.texture = 0;
+    m.underside = 0.35;
+    m.grain_axis = Vec3(0.6, 0.0, 0.8);
+    for (int i = 0; i < 500; ++i) {
+      std::array<Vec3, 4> q;
+      std::array<Eigen::Vector2f, 4> uv;
+      for (std::size_t k = 0; k < 4; ++k) {
+        q[k] = Vec3(r.uniform(-20, 20), r.uniform(-20, 20), r.uniform(0, 3));
+        uv[k] = Eigen::Vector2f(float(r.uniform(-2, 2)), float(r.uniform(-2, 2)));
+      }
+      const Vec3 normal = i % 2 ? Vec3(0, 0, -1) : Vec3(0, 1, 0);
+      const std::array<Vec3, 4> four = surface_albedo4(w, m, q, normal, uv);
+      for (std::size_t k = 0; k < 4; ++k)
+        ASSERT_EQ(four[k], surface_albedo(w, m, q[k], normal, uv[k])) << int(p) << " " << k;
+    }
+  }
 }
 
 TEST(Noise, LatticeHashIsUniform) {

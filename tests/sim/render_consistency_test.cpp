@@ -214,7 +214,9 @@ TEST(RenderConsistency, ImageTexturesFollowUvAndFootprintSamplesShiftUv) {
               hi = std::max(hi, point.plain.at(x + i, y + j, c));
         EXPECT_GE(filtered.plain.at(x, y, c), lo - 1e-4f);
         EXPECT_LE(filtered.plain.at(x, y, c), hi + 1e-4f);
-        if (inside) EXPECT_NEAR(filtered.plain.at(x, y, c), point.plain.at(x, y, c), 1e-4);
+        if (inside) {
+          EXPECT_NEAR(filtered.plain.at(x, y, c), point.plain.at(x, y, c), 1e-4);
+        }
       }
       interior += inside;
       blended += std::abs(filtered.plain.at(x, y) - point.plain.at(x, y)) > 0.01f;

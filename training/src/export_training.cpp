@@ -323,11 +323,13 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
       const RectifiedPair r =
           rectify_view(p, rig, raw[p.left], raw[p.right], options.edge_tolerance_px,
                        options.render_depth ? &rendered : nullptr);
-      io::write_png((pdir / "im0.png").string(), r.left);
-      io::write_png((pdir / "im1.png").string(), r.right);
+      io::write_png((pdir / "im0.png").string(), r.left, io::PngContent::kCameraImage);
+      io::write_png((pdir / "im1.png").string(), r.right, io::PngContent::kCameraImage);
       if (textured) {
-        io::write_png((pdir / "im0_textured.png").string(), r.left_textured);
-        io::write_png((pdir / "im1_textured.png").string(), r.right_textured);
+        io::write_png((pdir / "im0_textured.png").string(), r.left_textured,
+                      io::PngContent::kCameraImage);
+        io::write_png((pdir / "im1_textured.png").string(), r.right_textured,
+                      io::PngContent::kCameraImage);
         result.files += 2;
       }
       write_pfm((pdir / "disp0.pfm").string(), r.disparity);
@@ -338,9 +340,9 @@ TrainingExportResult export_training(const std::string& dataset_dir, const std::
       }
       io::write_exr((pdir / "depth0.exr").string(), r.depth);
       io::write_png16((pdir / "depth0_mm.png").string(), detail::depth_to_mm(r.depth));
-      io::write_png((pdir / "material0.png").string(), r.material);
+      io::write_png((pdir / "material0.png").string(), r.material, io::PngContent::kLabels);
       if (instances) {
-        io::write_png16((pdir / "instance0.png").string(), r.instance);
+        io::write_png16((pdir / "instance0.png").string(), r.instance, io::PngContent::kLabels);
         result.files += 1;
       }
       detail::write_middlebury_calib((pdir / "calib.txt").string(), p.rectified, p.baseline_m,

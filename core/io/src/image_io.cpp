@@ -7,6 +7,7 @@
 #include "evg/core/error.hpp"
 #include "evg/io/atomic_file.hpp"
 #include "evg/io/read_limits.hpp"
+#include "png_writer.hpp"
 
 namespace evg::io {
 namespace {
@@ -47,17 +48,25 @@ Image<T> read_any(const std::string& path, OIIO::TypeDesc type, const std::strin
 
 template <class T>
 void write_any(const std::string& path, const Image<T>& img, OIIO::TypeDesc type,
-               const char* compression, int png_level = -1) {
+               const char* compression) {
   if (img.empty()) throw IoError(path, "refusing to write an empty image");
   write_atomically(path, [&](const std::string& tmp) {
     auto out = OIIO::ImageOutput::create(tmp);
     if (!out) throw IoError(path, "no image writer for this extension: " + OIIO::geterror());
     OIIO::ImageSpec spec(img.width, img.height, img.channels, type);
     if (compression) spec.attribute("compression", compression);
-    if (png_level >= 0) spec.attribute("png:compressionLevel", png_level);
     spec.attribute("DateTime", "");  // else OpenEXR files get a timestamp: same image, same bytes
     if (!out->open(tmp, spec) || !out->write_image(type, img.data.data()) || !out->close())
       throw IoError(path, "cannot write image: " + out->geterror());
+  });
+}
+
+template <class T>
+void write_png_any(const std::string& path, const Image<T>& image, PngContent content) {
+  if (image.empty()) throw IoError(path, "refusing to write an empty image");
+  write_atomically(path, [&](const std::string& tmp) {
+    png_detail::write_png_file(tmp, path, image.data.data(), image.width, image.height,
+                               image.channels, int(8 * sizeof(T)), content);
   });
 }
 
@@ -78,18 +87,17 @@ ImageU8 read_camera_image(const std::string& path, const std::string& view_id,
   return read_any<std::uint8_t>(path, OIIO::TypeDesc::UINT8, view_id, camera, width, height);
 }
 
-void write_png(const std::string& path, const ImageU8& image) {
-  // zlib level 6 (the default) made PNG compression the largest cost of a simulation run;
-  // level 1 is several times faster for files about a fifth larger.
-  write_any(path, image, OIIO::TypeDesc::UINT8, nullptr, 1);
+void write_png(const std::string& path, const ImageU8& image, PngContent content) {
+  write_png_any(path, image, content);
 }
 
-void write_png16(const std::string& path, const ImageU16& image) {
-  write_any(path, image, OIIO::TypeDesc::UINT16, nullptr, 1);
+void write_png16(const std::string& path, const ImageU16& image, PngContent content) {
+  write_png_any(path, image, content);
 }
 
 void write_exr(const std::string& path, const ImageF& image) {
-  write_any(path, image, OIIO::TypeDesc::FLOAT, "zip");
+  // zlib level 1 rather than OpenEXR's default: half the time, files 2-8% larger.
+  write_any(path, image, OIIO::TypeDesc::FLOAT, "zip:1");
 }
 
 void write_gif(const std::string& path, const std::vector<ImageU8>& frames,

@@ -2,6 +2,7 @@
 // The synthetic world as triangles with materials: what the scene parser builds and what the
 // renderer and the truth voxeliser consume. World frame: z up, metres (docs/conventions.md).
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -90,5 +91,12 @@ struct World {
 /// (z < 0) get `Material::underside`. Image texels are read as linear values / 255.
 [[nodiscard]] Vec3 surface_albedo(const World& world, const Material& m, const Vec3& p_world,
                                   const Vec3& normal_world, const Eigen::Vector2f& uv);
+
+/// surface_albedo() at four points of one face (a pixel's footprint samples), equal to it
+/// bit for bit at each; the noise of the four is computed side by side.
+[[nodiscard]] std::array<Vec3, 4> surface_albedo4(const World& world, const Material& m,
+                                                  const std::array<Vec3, 4>& p_world,
+                                                  const Vec3& normal_world,
+                                                  const std::array<Eigen::Vector2f, 4>& uv);
 
 }  // namespace evg::sim

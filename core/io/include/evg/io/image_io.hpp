@@ -23,10 +23,21 @@ constexpr int kMaxImageSide = 32768;
 ImageU8 read_camera_image(const std::string& path, const std::string& view_id,
                           const std::string& camera, int width, int height);
 
-void write_png(const std::string& path, const ImageU8& image);
+/// What a PNG holds, which decides how it is compressed (lossless in every case; figures in
+/// docs/performance.md). Only grey and RGB images are written (no alpha).
+enum class PngContent {
+  kPicture,      ///< anything else: libpng's adaptive row filters, zlib level 1
+  kCameraImage,  ///< a noisy photograph: the average filter and Huffman codes alone (no LZ77),
+                 ///< half the time of kPicture and a tenth smaller
+  kLabels,       ///< flat label maps (material, instance ids): no filter, zlib level 1
+};
+
+void write_png(const std::string& path, const ImageU8& image,
+               PngContent content = PngContent::kPicture);
 /// Writes a 16-bit PNG (big-endian samples, as the format has them).
-void write_png16(const std::string& path, const ImageU16& image);
-/// Writes an OpenEXR file with float channels (zip-compressed, lossless).
+void write_png16(const std::string& path, const ImageU16& image,
+                 PngContent content = PngContent::kPicture);
+/// Writes an OpenEXR file with float channels (zip-compressed at zlib level 1, lossless).
 void write_exr(const std::string& path, const ImageF& image);
 
 /// Writes an animated GIF, one subimage per frame (all the same size, 3 channels), looping.
