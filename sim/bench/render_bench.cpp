@@ -7,11 +7,13 @@
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "evg/core/rig.hpp"
+#include "evg/io/image_io.hpp"
 #include "evg/sim/render.hpp"
 #include "evg/sim/scene.hpp"
 
@@ -154,10 +156,8 @@ BENCHMARK(BM_RenderShaded)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
-// What simulate calls: the shaded set plus blur, gamma, noise and 8-bit quantisation of both.
-void BM_RenderWithCameraResponse(benchmark::State& state) {
-  const Setup& s = setup();
-  const evg::sim::Renderer renderer(s.scene.world);
+// The setup's camera with a simulated camera's response: gamma, noise and blur.
+evg::sim::RenderCamera responding_camera(const Setup& s) {
   evg::sim::RenderCamera camera;
   camera.model = s.camera.model;
   camera.T_world_camera = s.T_world_camera;
@@ -165,6 +165,14 @@ void BM_RenderWithCameraResponse(benchmark::State& state) {
   camera.imperfections.noise_sigma = 1.5;
   camera.imperfections.blur_x_px = 0.5;
   camera.imperfections.blur_y_px = 0.3;
+  return camera;
+}
+
+// What simulate calls: the shaded set plus blur, gamma, noise and 8-bit quantisation of both.
+void BM_RenderWithCameraResponse(benchmark::State& state) {
+  const Setup& s = setup();
+  const evg::sim::Renderer renderer(s.scene.world);
+  const evg::sim::RenderCamera camera = responding_camera(s);
   for (auto _ : state)
     benchmark::DoNotOptimize(renderer.render(camera, s.T_world_projector, s.scene.projector));
   state.SetItemsProcessed(state.iterations() * camera.model.width * camera.model.height);
@@ -173,6 +181,37 @@ BENCHMARK(BM_RenderWithCameraResponse)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
+
+// Writing the images simulate writes for one camera: the textured and plain 8-bit images
+// (as camera images, 0, or with the settings of any other picture, 1) and the material ids
+// (as labels, 0, or as a picture, 1); one thread. Bytes written are the counter.
+void BM_WriteCameraPngs(benchmark::State& state) {
+  const Setup& s = setup();
+  const evg::sim::Renderer renderer(s.scene.world);
+  const evg::sim::RenderedImages r =
+      renderer.render(responding_camera(s), s.T_world_projector, s.scene.projector);
+  const bool as_pictures = state.range(0) != 0;
+  using evg::io::PngContent;
+  const PngContent photo = as_pictures ? PngContent::kPicture : PngContent::kCameraImage;
+  const PngContent labels = as_pictures ? PngContent::kPicture : PngContent::kLabels;
+  const std::string dir = std::filesystem::temp_directory_path() / "evg_bench_png";
+  std::filesystem::create_directories(dir);
+  std::uintmax_t bytes = 0;
+  for (auto _ : state) {
+    evg::io::write_png(dir + "/t.png", r.textured, photo);
+    evg::io::write_png(dir + "/p.png", r.plain, photo);
+    evg::io::write_png(dir + "/m.png", r.material, labels);
+    bytes = std::filesystem::file_size(dir + "/t.png") +
+            std::filesystem::file_size(dir + "/p.png") + std::filesystem::file_size(dir + "/m.png");
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["bytes"] = double(bytes);
+}
+BENCHMARK(BM_WriteCameraPngs)
+    ->ArgName("as_pictures")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 // The single-threaded single-ray reference the tests compare against.
 void BM_RenderReference(benchmark::State& state) {
