@@ -14,6 +14,7 @@ namespace {
 // four distinct positions, the classic cheap box-filter supersampling pattern.
 constexpr std::array<std::array<float, 2>, 4> kFootprintSamples{
     {{-0.125f, -0.375f}, {0.375f, -0.125f}, {0.125f, 0.375f}, {-0.375f, 0.125f}}};
+static_assert(kFootprintSamples.size() == 4, "surface_albedo4 takes a pixel's samples at once");
 
 // Longest footprint axis sampled [m]: at grazing angles the footprint grows without bound,
 // and averaging over more than this would smear pattern the pixel could still resolve.
