@@ -23,48 +23,61 @@ Vec3 blend(const Material& m, double t) {
 
 /// Carpet: one octave of millimetre noise, spread out so single tufts stand apart. A finer
 /// octave would fall below the pixel footprint at the rig's ranges: only cost, no texture.
-double carpet(const Vec3& p, double scale) { return 0.5 + 2.0 * (value_noise(p / scale) - 0.5); }
+double carpet_of(double noise) { return 0.5 + 2.0 * (noise - 0.5); }
+
+double carpet(const Vec3& p, double scale) { return carpet_of(value_noise(p / scale)); }
 
 /// Wood: rings around a distant axis parallel to the grain, wobbled by noise that is
 /// stretched along the grain, plus fine fibres; reads as long, slightly wavy streaks.
-double wood(const Vec3& p, const Vec3& axis, double scale) {
+/// Where one point reads its noise: the ring radius, the ring's stretched point, the fibre's.
+struct WoodPoint {
+  double r;
+  Vec3 stretched, fibre;
+};
+
+/// The rings' centre seen across the grain: the same for every point of a material.
+Vec3 wood_centre_across(const Vec3& axis) { return kWoodCentre - kWoodCentre.dot(axis) * axis; }
+
+WoodPoint wood_point(const Vec3& p, const Vec3& axis, double scale, const Vec3& c_across) {
   const double along = p.dot(axis);
   const Vec3 across = p - along * axis;
-  const Vec3 c_across = kWoodCentre - kWoodCentre.dot(axis) * axis;
-  const double r = (across - c_across).norm();
-  const Vec3 stretched = across / (4.0 * scale) + axis * (along / (48.0 * scale));
-  const Vec3 fibre_p = across / (0.4 * scale) + axis * (along / (12.0 * scale));
+  return {(across - c_across).norm(), across / (4.0 * scale) + axis * (along / (48.0 * scale)),
+          across / (0.4 * scale) + axis * (along / (12.0 * scale))};
+}
+
+/// The grain from the ring radius, the ring's three-octave noise and the fibre's noise.
+double wood_of(double r, double scale, double ring_noise, double fibre_noise) {
+  const double ring = r / scale + 2.5 * ring_noise;
+  const double streak = 0.5 + 0.5 * std::sin(kTwoPi * ring);
+  return 0.75 * streak * streak + 0.25 * fibre_noise;
+}
+
+double wood(const Vec3& p, const Vec3& axis, double scale) {
+  const WoodPoint w = wood_point(p, axis, scale, wood_centre_across(axis));
   // The ring's three octaves and the fibre in one four-lane call.
   const std::array<double, 4> n =
-      value_noise4({octave_point(stretched, 0), octave_point(stretched, 1),
-                    octave_point(stretched, 2), fibre_p});
-  const double ring = r / scale + 2.5 * fractal_of(n, 3);
-  const double streak = 0.5 + 0.5 * std::sin(kTwoPi * ring);
-  return 0.75 * streak * streak + 0.25 * n[3];
+      value_noise4({octave_point(w.stretched, 0), octave_point(w.stretched, 1),
+                    octave_point(w.stretched, 2), w.fibre});
+  return wood_of(w.r, scale, fractal_of(n, 3), n[3]);
 }
 
 /// wood() at four points (a pixel's footprint samples), each lane its arithmetic in its order:
 /// the four divisions, roots and noise lookups of a stage overlap instead of waiting in turn.
 std::array<double, 4> wood4(const std::array<Vec3, 4>& p, const Vec3& axis, double scale) {
-  const Vec3 c_across = kWoodCentre - kWoodCentre.dot(axis) * axis;
+  const Vec3 c_across = wood_centre_across(axis);
   std::array<Vec3, 4> octave[3], fibre;
   std::array<double, 4> r;
   for (std::size_t k = 0; k < 4; ++k) {
-    const double along = p[k].dot(axis);
-    const Vec3 across = p[k] - along * axis;
-    r[k] = (across - c_across).norm();
-    const Vec3 stretched = across / (4.0 * scale) + axis * (along / (48.0 * scale));
-    for (int o = 0; o < 3; ++o) octave[o][k] = octave_point(stretched, o);
-    fibre[k] = across / (0.4 * scale) + axis * (along / (12.0 * scale));
+    const WoodPoint w = wood_point(p[k], axis, scale, c_across);
+    r[k] = w.r;
+    for (int o = 0; o < 3; ++o) octave[o][k] = octave_point(w.stretched, o);
+    fibre[k] = w.fibre;
   }
   const std::array<double, 4> n0 = value_noise4(octave[0]), n1 = value_noise4(octave[1]),
                               n2 = value_noise4(octave[2]), nf = value_noise4(fibre);
   std::array<double, 4> out;
-  for (std::size_t k = 0; k < 4; ++k) {
-    const double ring = r[k] / scale + 2.5 * fractal_of({n0[k], n1[k], n2[k], 0.0}, 3);
-    const double streak = 0.5 + 0.5 * std::sin(kTwoPi * ring);
-    out[k] = 0.75 * streak * streak + 0.25 * nf[k];
-  }
+  for (std::size_t k = 0; k < 4; ++k)
+    out[k] = wood_of(r[k], scale, fractal_of({n0[k], n1[k], n2[k], 0.0}, 3), nf[k]);
   return out;
 }
 
@@ -77,8 +90,10 @@ double leaf(const Vec3& p, double scale) {
 
 std::array<double, 4> leaf4(const std::array<Vec3, 4>& p, double scale) {
   std::array<Vec3, 4> octave[3];
-  for (std::size_t k = 0; k < 4; ++k)
-    for (int o = 0; o < 3; ++o) octave[o][k] = octave_point(p[k] / scale, o);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const Vec3 q = p[k] / scale;
+    for (int o = 0; o < 3; ++o) octave[o][k] = octave_point(q, o);
+  }
   const std::array<double, 4> n0 = value_noise4(octave[0]), n1 = value_noise4(octave[1]),
                               n2 = value_noise4(octave[2]);
   std::array<double, 4> out;
@@ -90,7 +105,7 @@ std::array<double, 4> carpet4(const std::array<Vec3, 4>& p, double scale) {
   const std::array<double, 4> n =
       value_noise4({p[0] / scale, p[1] / scale, p[2] / scale, p[3] / scale});
   std::array<double, 4> out;
-  for (std::size_t k = 0; k < 4; ++k) out[k] = 0.5 + 2.0 * (n[k] - 0.5);
+  for (std::size_t k = 0; k < 4; ++k) out[k] = carpet_of(n[k]);
   return out;
 }
 
@@ -142,6 +157,13 @@ Vec3 pattern_albedo(const World& world, const Material& m, const Vec3& p,
   return m.colour;
 }
 
+/// A face seen from below (its normal pointing down) takes the material's underside factor.
+Vec3 seen_from(const Material& m, const Vec3& normal_world, Vec3 c) {
+  // A small tolerance keeps vertical faces (normal z ~ 0 up to rounding) on the lit side.
+  if (normal_world.z() < -0.1) c *= m.underside;
+  return c;
+}
+
 void check_colour(const Vec3& c, const char* key) {
   if (!(c.minCoeff() >= 0.0 && c.maxCoeff() <= 1.0))
     throw InputError("material", 0, key, "colour channels must be in [0, 1]");
@@ -167,10 +189,7 @@ void Material::validate() const {
 
 Vec3 surface_albedo(const World& world, const Material& m, const Vec3& p_world,
                     const Vec3& normal_world, const Eigen::Vector2f& uv) {
-  Vec3 c = pattern_albedo(world, m, p_world, uv);
-  // A small tolerance keeps vertical faces (normal z ~ 0 up to rounding) on the lit side.
-  if (normal_world.z() < -0.1) c *= m.underside;
-  return c;
+  return seen_from(m, normal_world, pattern_albedo(world, m, p_world, uv));
 }
 
 std::array<Vec3, 4> surface_albedo4(const World& world, const Material& m,
@@ -195,10 +214,7 @@ std::array<Vec3, 4> surface_albedo4(const World& world, const Material& m,
     }
   }
   std::array<Vec3, 4> out;
-  for (std::size_t k = 0; k < 4; ++k) {
-    out[k] = blend(m, t[k]);
-    if (normal_world.z() < -0.1) out[k] *= m.underside;
-  }
+  for (std::size_t k = 0; k < 4; ++k) out[k] = seen_from(m, normal_world, blend(m, t[k]));
   return out;
 }
 

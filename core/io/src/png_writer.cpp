@@ -12,6 +12,8 @@
 namespace evg::io::png_detail {
 namespace {
 
+constexpr std::size_t kMessageSize = 256;  // libpng's error text, kept for the IoError
+
 // libpng reports errors by longjmp: only plain data lives in this frame, so nothing with a
 // destructor is skipped. False on an error, whose text libpng's handler put in `message`.
 bool write_rows(std::FILE* out, const unsigned char* bytes, int width, int height, int channels,
@@ -20,7 +22,7 @@ bool write_rows(std::FILE* out, const unsigned char* bytes, int width, int heigh
       PNG_LIBPNG_VER_STRING, message,
       [](png_structp p, png_const_charp text) {
         char* m = static_cast<char*>(png_get_error_ptr(p));
-        std::snprintf(m, 256, "%s", text);
+        std::snprintf(m, kMessageSize, "%s", text);
         png_longjmp(p, 1);
       },
       nullptr);
@@ -70,7 +72,7 @@ void write_png_file(const std::string& file, const std::string& path_for_errors,
                                        std::to_string(bit_depth));
   std::FILE* out = std::fopen(file.c_str(), "wb");
   if (!out) throw IoError(path_for_errors, "cannot open for writing");
-  char message[256] = "cannot create a PNG writer";
+  char message[kMessageSize] = "cannot create a PNG writer";
   const bool written = write_rows(out, static_cast<const unsigned char*>(samples), width, height,
                                   channels, bit_depth, content, message);
   const bool write_failed = std::ferror(out) != 0;
