@@ -30,7 +30,8 @@ namespace {
 struct MapArgs {
   std::string dataset_dir, out, model_path, views, save_model, ranges, calibration, poses_out;
   bool register_stops = false;
-  std::string residual = "match";
+  std::string residual;
+  std::string samples_from = "evidence";
   std::string odometry_noise;     ///< with --register: the stated odometry noise spec
   io::PoseNoise odometry_stated;  ///< odometry_noise parsed (run_map, before any work)
   double registration_sigma = mapper::RegisterParams{}.registration_sigma_m;
@@ -133,7 +134,7 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
                     const mapper::MapOptions& options) {
   mapper::RegisterParams params;
   params.normalised_log_odds = a.normalise;
-  params.residual = parse_residual(a.residual);
+  params.residual = parse_residual(a.residual, parse_samples_from(a.samples_from));
   params.registration_sigma_m = a.registration_sigma;
   params.validate("--normalise");
   mapper::OdometryPrior odometry;
@@ -170,7 +171,9 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
   }
   for (std::size_t v : views) stop_of_view.push_back(dataset.views[v].stop);
   const mapper::RegisteredMap m = mapper::build_registered_map(
-      dataset.grid, dataset.rig, ranged, stop_of_view, model, options, params, progress, odometry);
+      dataset.grid, dataset.rig, ranged, stop_of_view, model, options, params, progress, odometry,
+      parse_samples_from(a.samples_from) ? mapper::SamplesFrom::kHits
+                                         : mapper::SamplesFrom::kEvidence);
   io::write_grid(a.out, m.grid);
   write_poses(a.poses_out, dataset, views, m);
   print_summary(m.grid, m.stats);
@@ -195,6 +198,9 @@ void run_map(const MapArgs& a) {
     throw InputError("", 0, "--poses-out", "needs --register");
   if (!a.odometry_noise.empty() && !a.register_stops)
     throw InputError("", 0, "--odometry-noise", "needs --register");
+  parse_samples_from(a.samples_from);  // a bad value fails before anything is read
+  if (a.samples_from != "evidence" && !a.register_stops)
+    throw InputError("", 0, "--samples-from", "needs --register");
   if (!(a.registration_sigma > 0 && a.registration_sigma < 10))
     throw InputError("", 0, "--registration-sigma",
                      "must be in (0, 10) m, got " + std::to_string(a.registration_sigma));
@@ -314,6 +320,7 @@ const RegisterCommand kMap{
            ->default_val(a->registration_sigma);
        add_normalise_option(sub, a->normalise);
        add_residual_option(sub, a->residual);
+       add_samples_from_option(sub, a->samples_from);
        add_rubber_sheet_options(sub, a->sheet);
        sub.callback([a] { run_map(*a); });
      }}};

@@ -19,7 +19,7 @@ namespace evg::app {
 namespace {
 
 struct RegisterArgs {
-  std::string partial, working, init, json_out, residual = "match";
+  std::string partial, working, init, json_out, residual;
   std::size_t samples = mapper::RegisterParams{}.samples;
   float normalise = mapper::RegisterParams{}.normalised_log_odds;
 };

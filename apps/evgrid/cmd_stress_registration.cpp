@@ -19,6 +19,7 @@
 #include "evg/io/ranges_io.hpp"
 #include "evg/io/staged_output.hpp"
 #include "evg/map/map_builder.hpp"
+#include "evg/map/stereo_hits.hpp"
 #include "evg/register/register.hpp"
 #include "output_guard.hpp"
 #include "plot_script.hpp"
@@ -37,7 +38,8 @@ constexpr double kRadiusMetres = 5.0;     // cells within this of the rig are ju
 constexpr double kRad = M_PI / 180.0;
 
 struct StressArgs {
-  std::string dataset, calibration, ranges, out = "stress-registration", stops, residual = "match";
+  std::string dataset, calibration, ranges, out = "stress-registration", stops, residual;
+  std::string samples_from = "evidence";
   bool keep_maps = false;
   int trials = 3;
   std::uint64_t seed = 1;
@@ -247,7 +249,8 @@ void run_stress(const StressArgs& a) {
   mapper::RegisterParams params;
   params.samples = a.samples;
   params.normalised_log_odds = a.normalise;
-  params.residual = parse_residual(a.residual);
+  const bool from_hits = parse_samples_from(a.samples_from);
+  params.residual = parse_residual(a.residual, from_hits);
   params.validate("--samples");
   const io::Dataset dataset = read_dataset_calibrated(a.dataset, a.calibration);
   const auto by_stop = views_by_stop(dataset);
@@ -302,8 +305,11 @@ void run_stress(const StressArgs& a) {
     start = std::chrono::steady_clock::now();
     const DenseGrid<float> partial =
         mapper::build_map_from_ranges(dataset.grid, dataset.rig, mine, model, options);
+    // On the hits the working evidence map is needed only to be kept.
     const DenseGrid<float> working =
-        mapper::build_map_from_ranges(dataset.grid, dataset.rig, others, model, options);
+        from_hits && !a.keep_maps
+            ? DenseGrid<float>(GridSpec{{1, 1, 1}, dataset.grid.cell_size, dataset.grid.origin})
+            : mapper::build_map_from_ranges(dataset.grid, dataset.rig, others, model, options);
     info.map_seconds = seconds_since(start);
     if (a.keep_maps) {
       io::make_output_directories(a.out);
@@ -316,18 +322,36 @@ void run_stress(const StressArgs& a) {
         mapper::occupied_cells_within(partial, info.rig, kRadiusMetres, params.occupied_log_odds);
     info.judged_cells = judged.size();
     start = std::chrono::steady_clock::now();
-    const mapper::PartialSamples samples = mapper::prepare_samples(partial, params);
+    mapper::PartialSamples samples;
+    if (from_hits) {
+      const std::vector<Vec3> hits = mapper::stereo_hits(mine, dataset.grid, model);
+      if (params.residual == mapper::Residual::kMatchPartial) {
+        const DenseGrid<float> own = mapper::hit_map(dataset.grid, hits);
+        samples = mapper::prepare_point_samples(hits, dataset.grid, params, &own);
+      } else {
+        samples = mapper::prepare_point_samples(hits, dataset.grid, params);
+      }
+    } else {
+      samples = mapper::prepare_samples(partial, params);
+    }
     info.prepare_seconds = seconds_since(start);
     info.samples = samples.points.size();
     start = std::chrono::steady_clock::now();
-    const mapper::RegistrationTarget target(working, params);
+    const mapper::RegistrationTarget target =
+        from_hits
+            ? mapper::RegistrationTarget(
+                  mapper::hit_map(dataset.grid, mapper::stereo_hits(others, dataset.grid, model)),
+                  params)
+            : mapper::RegistrationTarget(working, params);
     info.pyramid_seconds = seconds_since(start);
+    auto registered = [&](const Pose& init) {
+      return mapper::register_samples(target, samples, init, params);
+    };
     if (samples.points.size() < 6) {
       std::fprintf(stderr, "stop %d: %zu occupied cells, skipped\n", s, samples.points.size());
       continue;
     }
-    const mapper::RegisterResult at_truth =
-        mapper::register_samples(target, samples, Pose::Identity(), params);
+    const mapper::RegisterResult at_truth = registered(Pose::Identity());
     info.weak_at_truth = weak_text(at_truth);
     info.undisplaced_worst_m =
         mapper::worst_displacement(at_truth.T_working_partial, Pose::Identity(), judged);
@@ -339,7 +363,7 @@ void run_stress(const StressArgs& a) {
           Draw draw{a.seed * 0x100000001b3ull + std::uint64_t(s) * 1000003 +
                     std::uint64_t(f) * 10007 + l * 101 + std::uint64_t(k)};
           const Pose E = displacement(f, lv[l], info.rig, axis, draw);
-          const mapper::RegisterResult r = mapper::register_samples(target, samples, E, params);
+          const mapper::RegisterResult r = registered(E);
           Trial t;
           t.stop = s;
           t.level = int(l);
@@ -378,7 +402,8 @@ void run_stress(const StressArgs& a) {
   j["quick"] = a.quick;
   j["trials_per_level"] = trials;
   j["samples"] = params.samples;
-  j["residual"] = a.residual;
+  j["residual"] = residual_name(params.residual);
+  j["samples_from"] = a.samples_from;
   j["normalised_log_odds"] = params.normalised_log_odds;
   j["occupied_log_odds"] = params.occupied_log_odds;
   j["success_worst_displacement_m"] = kSuccessMetres;
@@ -460,6 +485,7 @@ const RegisterCommand kStress{
        sub.add_flag("--quick", a->quick, "5 error sizes, one trial each");
        add_residual_option(sub, a->residual);
        add_normalise_option(sub, a->normalise);
+       add_samples_from_option(sub, a->samples_from);
        sub.add_flag("--keep-maps", a->keep_maps,
                     "also write each stop's partial and working maps (stopN.evg, "
                     "stopN-others.evg) to --out");

@@ -16,18 +16,39 @@ namespace evg::app {
 
 inline constexpr double kDegPerRad = 180.0 / M_PI;
 
-/// --residual: "match" (P_partial - P_working) or "one-minus" (1 - P_working, Cartographer's).
-inline mapper::Residual parse_residual(const std::string& v) {
+/// --residual: "match" (P_partial - P_working) or "one-minus" (1 - P_working, Cartographer's);
+/// empty: the default for what is sampled, match on evidence cells and one-minus on stereo hits
+/// (docs/registration.md: on the hits, match ends further from the truth).
+inline mapper::Residual parse_residual(const std::string& v, bool hits = false) {
+  if (v.empty()) return hits ? mapper::Residual::kOneMinusWorking : mapper::Residual::kMatchPartial;
   if (v == "match") return mapper::Residual::kMatchPartial;
   if (v == "one-minus") return mapper::Residual::kOneMinusWorking;
   throw InputError("", 0, "--residual", "must be 'match' or 'one-minus', got '" + v + "'");
 }
 
+inline const char* residual_name(mapper::Residual r) {
+  return r == mapper::Residual::kMatchPartial ? "match" : "one-minus";
+}
+
 inline void add_residual_option(CLI::App& sub, std::string& residual) {
   sub.add_option("--residual", residual,
                  "match: P_partial - P_working through the same pyramid; one-minus: "
-                 "1 - P_working (Cartographer's)")
-      ->default_val("match");
+                 "1 - P_working (Cartographer's); default: match on evidence, one-minus on hits");
+}
+
+/// --samples-from: "evidence" (the partial map's occupied cells against the working evidence
+/// map) or "hits" (the partial's stereo hits against the working views' hit map); true: hits.
+inline bool parse_samples_from(const std::string& v) {
+  if (v == "evidence") return false;
+  if (v == "hits") return true;
+  throw InputError("", 0, "--samples-from", "must be 'evidence' or 'hits', got '" + v + "'");
+}
+
+inline void add_samples_from_option(CLI::App& sub, std::string& value) {
+  sub.add_option("--samples-from", value,
+                 "evidence: the partial map's occupied cells against the working evidence map; "
+                 "hits: the partial's stereo hits against the other views' hit map")
+      ->default_val(value);
 }
 
 /// Writes `j` (indented by `indent`) to `path` atomically. Throws evg::IoError.

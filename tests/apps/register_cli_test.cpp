@@ -114,6 +114,23 @@ TEST_F(RegisterCli, StressRegistrationWritesItsTable) {
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
     EXPECT_TRUE(fs::exists(out + "/registration.png")) << r.output;
   }
+  EXPECT_EQ(j["samples_from"], "evidence");
+  EXPECT_EQ(j["residual"], "match");
+}
+
+TEST_F(RegisterCli, StressRegistrationOnTheHitsTakesOneMinus) {
+  const std::string out = tmp_->file("stress-hits");
+  const CliRun r = evgrid(
+      "stress-registration " + dataset() + " --quick --stops 1 --samples-from hits --out " + out,
+      *tmp_);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(out + "/registration.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["samples_from"], "hits");
+  EXPECT_EQ(j["residual"], "one-minus");
+  ASSERT_EQ(j["stops"].size(), 1u);
+  EXPECT_GT(j["stops"][0]["samples"].get<int>(), 0);
+  EXPECT_EQ(j["trials"].size(), 4u * 5u);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "evg/core/error.hpp"
+#include "evg/map/stereo_hits.hpp"
 
 namespace evg::mapper {
 
@@ -45,7 +46,8 @@ RegisteredMap build_registered_map(const GridSpec& spec, const Rig& rig,
                                    const std::vector<ViewRanges>& views,
                                    const std::vector<int>& stop_of_view, const SensorModel& model,
                                    const MapOptions& options, const RegisterParams& params,
-                                   const ProgressFn& progress, const OdometryPrior& odometry) {
+                                   const ProgressFn& progress, const OdometryPrior& odometry,
+                                   SamplesFrom samples_from) {
   if (views.size() != stop_of_view.size())
     throw InputError("register", 0, "stops",
                      std::to_string(views.size()) + " views but " +
@@ -63,8 +65,11 @@ RegisteredMap build_registered_map(const GridSpec& spec, const Rig& rig,
   MapOptions raw = options;  // the growing map and the partial maps: one pass of raw evidence
   raw.consistency_pass = false;
 
+  const bool from_hits = samples_from == SamplesFrom::kHits;
   RegisteredMap out;
-  DenseGrid<float> growing(spec, 0.0f);
+  DenseGrid<float> growing(from_hits ? GridSpec{{1, 1, 1}, spec.cell_size, spec.origin} : spec,
+                           0.0f);
+  std::vector<Vec3> growing_hits;  // with kHits: the corrected stops' hits, map frame
   Pose correction = Pose::Identity();
   Vec3 previous_rig = Vec3::Zero();
   std::size_t first = 0;
@@ -79,15 +84,29 @@ RegisteredMap build_registered_map(const GridSpec& spec, const Rig& rig,
     stop.first_guess = correction;
     const auto start = std::chrono::steady_clock::now();
     if (!out.stops.empty()) {
-      DenseGrid<float> partial(spec, 0.0f);
-      for (std::size_t v = first; v < end; ++v)
-        add_view_evidence(partial, views[v], rig, model, raw);
-      const PartialSamples samples = prepare_samples(partial, params);
+      const std::vector<ViewRanges> mine(views.begin() + std::ptrdiff_t(first),
+                                         views.begin() + std::ptrdiff_t(end));
+      PartialSamples samples;
+      if (from_hits) {
+        const std::vector<Vec3> hits = stereo_hits(mine, spec, model);
+        if (params.residual == Residual::kMatchPartial) {
+          const DenseGrid<float> own = hit_map(spec, hits);
+          samples = prepare_point_samples(hits, spec, params, &own);
+        } else {
+          samples = prepare_point_samples(hits, spec, params);
+        }
+      } else {
+        DenseGrid<float> partial(spec, 0.0f);
+        for (const ViewRanges& v : mine) add_view_evidence(partial, v, rig, model, raw);
+        samples = prepare_samples(partial, params);
+      }
       if (samples.points.size() >= 6) {
-        const RegistrationTarget target(growing, params);
         const MotionPrior prior{odometry.sigma, use_prior ? odometry.rig_position[first] : Vec3()};
-        const RegisterResult r =
-            register_samples(target, samples, correction, params, use_prior ? &prior : nullptr);
+        const MotionPrior* stated = use_prior ? &prior : nullptr;
+        const RegistrationTarget target =
+            from_hits ? RegistrationTarget(hit_map(spec, growing_hits), params)
+                      : RegistrationTarget(growing, params);
+        const RegisterResult r = register_samples(target, samples, correction, params, stated);
         correction = r.T_working_partial;
         stop.registered = true;
         stop.converged = r.converged;
@@ -101,7 +120,12 @@ RegisteredMap build_registered_map(const GridSpec& spec, const Rig& rig,
     stop.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (std::size_t v = first; v < end; ++v) {
       out.corrected.push_back(transformed(views[v], correction));
-      add_view_evidence(growing, out.corrected.back(), rig, model, raw);
+      if (from_hits) {
+        const std::vector<Vec3> hits = stereo_hits({out.corrected.back()}, spec, model);
+        growing_hits.insert(growing_hits.end(), hits.begin(), hits.end());
+      } else {
+        add_view_evidence(growing, out.corrected.back(), rig, model, raw);
+      }
     }
     out.stops.push_back(std::move(stop));
     if (progress) progress("register stops", end, views.size());

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "evg/core/error.hpp"
 #include "evg/register/register.hpp"
 
 namespace evg::mapper {
@@ -92,13 +93,15 @@ std::vector<Vec3> select_samples(const DenseGrid<float>& partial, const Register
   return out;
 }
 
-PartialSamples prepare_samples(const DenseGrid<float>& partial, const RegisterParams& params) {
-  PartialSamples out;
-  out.points = select_samples(partial, params);
+namespace {
+
+// What each sample aims at on every level: `own` read at it, or 1 (Residual).
+void set_targets(PartialSamples& out, const DenseGrid<float>& partial,
+                 const RegisterParams& params) {
   const std::size_t n = out.points.size();
   if (params.residual == Residual::kOneMinusWorking) {
     out.target.assign(std::size_t(params.levels), std::vector<float>(n, 1.0f));
-    return out;
+    return;
   }
   const RegistrationTarget own(partial, params);
   out.target.resize(std::size_t(params.levels));
@@ -107,6 +110,65 @@ PartialSamples prepare_samples(const DenseGrid<float>& partial, const RegisterPa
     aim.resize(n);
     tbb::parallel_for(std::size_t(0), n,
                       [&](std::size_t i) { aim[i] = float(own.probability(l, out.points[i])); });
+  }
+}
+
+}  // namespace
+
+PartialSamples prepare_samples(const DenseGrid<float>& partial, const RegisterParams& params) {
+  PartialSamples out;
+  out.points = select_samples(partial, params);
+  set_targets(out, partial, params);
+  return out;
+}
+
+PartialSamples prepare_point_samples(const std::vector<Vec3>& points, const GridSpec& spec,
+                                     const RegisterParams& params, const DenseGrid<float>* own) {
+  params.validate();
+  if (params.residual == Residual::kMatchPartial && !own)
+    throw InputError("register", 0, "residual", "match needs the partial's own map of its points");
+  struct Point {
+    std::uint32_t index;
+    std::uint64_t block;
+    std::uint32_t rank = 0;
+  };
+  const int b = params.spread_cells;
+  const CellIndex blocks = (spec.dims.array() + b - 1) / b;
+  std::vector<Point> c;
+  c.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const CellIndex cell = spec.cell_of(points[i]);
+    if (!spec.contains(cell)) continue;
+    const std::uint64_t block =
+        std::uint64_t(cell.x() / b) +
+        std::uint64_t(blocks.x()) *
+            (std::uint64_t(cell.y() / b) + std::uint64_t(blocks.y()) * (cell.z() / b));
+    c.push_back({std::uint32_t(i), block});
+  }
+  if (c.size() > params.samples) {
+    std::sort(c.begin(), c.end(), [](const Point& x, const Point& y) {
+      if (x.block != y.block) return x.block < y.block;
+      if (mix(x.index) != mix(y.index)) return mix(x.index) < mix(y.index);
+      return x.index < y.index;
+    });
+    for (std::size_t i = 1; i < c.size(); ++i)
+      if (c[i].block == c[i - 1].block) c[i].rank = c[i - 1].rank + 1;
+    std::nth_element(c.begin(), c.begin() + std::ptrdiff_t(params.samples), c.end(),
+                     [](const Point& x, const Point& y) {
+                       if (x.rank != y.rank) return x.rank < y.rank;
+                       if (x.block != y.block) return mix(x.block) < mix(y.block);
+                       return x.index < y.index;
+                     });
+    c.resize(params.samples);
+  }
+  std::sort(c.begin(), c.end(), [](const Point& x, const Point& y) { return x.index < y.index; });
+  PartialSamples out;
+  out.points.reserve(c.size());
+  for (const Point& k : c) out.points.push_back(points[k.index]);
+  if (own) {
+    set_targets(out, *own, params);
+  } else {
+    out.target.assign(std::size_t(params.levels), std::vector<float>(out.points.size(), 1.0f));
   }
   return out;
 }

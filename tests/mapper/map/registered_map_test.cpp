@@ -165,6 +165,31 @@ TEST(RegisteredMap, AStopReportedFourCentimetresAndThreeDegreesOffIsMovedBack) {
             0.5 * (reported.origin_world - real.origin_world).norm());
 }
 
+// The same traverse registered on the stereo hits: the hits of any view scatter about the
+// surface, so the profile bias of the evidence maps is gone and every stop ends nearer.
+TEST(RegisteredMap, OnTheStereoHitsTheStopsEndNearerThanOnTheEvidence) {
+  const Vec3 eye2(1.5, 1.6, 0.45);
+  const Pose off = error_move(eye2, Vec3(0.03, -0.025, 0.01), Vec3(0.3, -0.2, 1.0), 3 * kDeg);
+  const Traverse r = run(off);
+  double worst[2][4] = {};
+  for (int k = 0; k < 2; ++k) {
+    RegisterParams params;  // each with its residual as `evgrid map --register` has it
+    params.residual = k == 0 ? Residual::kMatchPartial : Residual::kOneMinusWorking;
+    const RegisteredMap m = build_registered_map(
+        room_grid(), make_equilateral_rig({}), r.views, r.stops, SensorModel(), MapOptions(),
+        params, {}, {}, k == 0 ? SamplesFrom::kEvidence : SamplesFrom::kHits);
+    for (int s = 1; s < 4; ++s)
+      worst[k][s] = worst_within(m.stops[std::size_t(s)].correction,
+                                 s == 2 ? off : Pose::Identity(), r.eyes[s], 1.0);
+  }
+  // Measured: evidence 11.1, 13.7, 14.6 mm; hits 5.6, 7.3, 3.2 mm (worst case within 1 m). The
+  // hits are not exact either: each lies within half a hypothesis step of its surface.
+  for (int s = 1; s < 4; ++s) {
+    EXPECT_LT(worst[1][s], 0.7 * worst[0][s]) << "stop " << s << ", evidence " << worst[0][s];
+    EXPECT_LT(worst[1][s], 0.010) << "stop " << s;
+  }
+}
+
 TEST(RegisteredMap, RelativeStopSigmaFollowsTheStatedModel) {
   io::PoseNoise n;
   n.drift_m_per_stop = 0.02;

@@ -51,6 +51,12 @@ struct OdometryPrior {
 [[nodiscard]] Vec6 relative_stop_sigma(const io::PoseNoise& stated, std::size_t views_per_stop,
                                        double floor_m = 1e-3, double floor_rad = 1e-3);
 
+/// What each stop's registration scores (docs/registration.md).
+enum class SamplesFrom {
+  kEvidence,  ///< the stop's raw evidence cells against the growing map's raw evidence
+  kHits,      ///< the stop's stereo hits against the hit map of the stops before it
+};
+
 struct RegisteredMap {
   DenseGrid<float> grid;                ///< every view, corrected, mapped as build_map_from_ranges
   std::vector<StopRegistration> stops;  ///< in the order the stops came
@@ -74,12 +80,14 @@ struct RegisteredMap {
 /// moved by the correction found. With an `odometry` prior (sigma not zero), each registration
 /// starts instead from the previous stop's error carried to this stop's rig (same_error_at) and
 /// is pulled toward it by the odometry's stated error (MotionPrior, centred on the stop's first
-/// view's rig). The returned grid maps every corrected view with `options`,
-/// exactly as build_map_from_ranges() would. Throws evg::InputError for mismatched inputs.
+/// view's rig). With SamplesFrom::kHits, the stop's stereo hits are registered against the hit
+/// map of the corrected stops before it instead (stereo_hits.hpp). The returned grid maps every
+/// corrected view with `options`, exactly as build_map_from_ranges() would. Throws
+/// evg::InputError for mismatched inputs.
 [[nodiscard]] RegisteredMap build_registered_map(
     const GridSpec& spec, const Rig& rig, const std::vector<ViewRanges>& views,
     const std::vector<int>& stop_of_view, const SensorModel& model, const MapOptions& options,
     const RegisterParams& params, const ProgressFn& progress = {},
-    const OdometryPrior& odometry = {});
+    const OdometryPrior& odometry = {}, SamplesFrom samples_from = SamplesFrom::kEvidence);
 
 }  // namespace evg::mapper

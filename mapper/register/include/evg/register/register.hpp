@@ -158,6 +158,17 @@ struct PartialSamples {
 [[nodiscard]] PartialSamples prepare_samples(const DenseGrid<float>& partial,
                                              const RegisterParams& params);
 
+/// Points of the partial frame as samples (e.g. the stereo hits of a stop, docs/registration.md):
+/// at most `params.samples`, dealt round-robin over blocks of `spread_cells`^3 cells of `spec`
+/// as select_samples() deals cells; points outside it are dropped. With Residual::kMatchPartial
+/// each aims, as prepare_samples() has it, at `own` (the partial's map of these points, e.g. its
+/// hit map; required then, throws evg::InputError without it) read through the same pyramid;
+/// otherwise at 1 (one-minus: a point should lie on the working map's ridge). Deterministic.
+[[nodiscard]] PartialSamples prepare_point_samples(const std::vector<Vec3>& points,
+                                                   const GridSpec& spec,
+                                                   const RegisterParams& params,
+                                                   const DenseGrid<float>* own = nullptr);
+
 /// Registers prepared samples (partial frame) to a prepared working map from `T_init`, with the
 /// first guess's stated uncertainty when `prior` is given.
 [[nodiscard]] RegisterResult register_samples(const RegistrationTarget& target,
