@@ -20,6 +20,7 @@
 #include "evg/io/staged_output.hpp"
 #include "evg/map/map_builder.hpp"
 #include "evg/map/stereo_hits.hpp"
+#include "evg/register/plane_target.hpp"
 #include "evg/register/register.hpp"
 #include "output_guard.hpp"
 #include "plot_script.hpp"
@@ -337,15 +338,19 @@ void run_stress(const StressArgs& a) {
     info.prepare_seconds = seconds_since(start);
     info.samples = samples.points.size();
     start = std::chrono::steady_clock::now();
+    const bool planes = params.residual == mapper::Residual::kPointToPlane;
+    const std::vector<Vec3> other_hits =
+        from_hits ? mapper::stereo_hits(others, dataset.grid, model) : std::vector<Vec3>{};
     const mapper::RegistrationTarget target =
-        from_hits
-            ? mapper::RegistrationTarget(
-                  mapper::hit_map(dataset.grid, mapper::stereo_hits(others, dataset.grid, model)),
-                  params)
-            : mapper::RegistrationTarget(working, params);
+        from_hits ? mapper::RegistrationTarget(mapper::hit_map(dataset.grid, other_hits), params)
+                  : mapper::RegistrationTarget(working, params);
+    // Point to plane: the hit map brings each trial into the planes' basin (register.hpp).
+    const mapper::PlaneTarget plane_target(planes ? other_hits : std::vector<Vec3>{}, dataset.grid,
+                                           params.levels);
     info.pyramid_seconds = seconds_since(start);
     auto registered = [&](const Pose& init) {
-      return mapper::register_samples(target, samples, init, params);
+      return planes ? mapper::register_samples(target, plane_target, samples, init, params)
+                    : mapper::register_samples(target, samples, init, params);
     };
     if (samples.points.size() < 6) {
       std::fprintf(stderr, "stop %d: %zu occupied cells, skipped\n", s, samples.points.size());

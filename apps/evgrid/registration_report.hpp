@@ -23,17 +23,31 @@ inline mapper::Residual parse_residual(const std::string& v, bool hits = false) 
   if (v.empty()) return hits ? mapper::Residual::kOneMinusWorking : mapper::Residual::kMatchPartial;
   if (v == "match") return mapper::Residual::kMatchPartial;
   if (v == "one-minus") return mapper::Residual::kOneMinusWorking;
-  throw InputError("", 0, "--residual", "must be 'match' or 'one-minus', got '" + v + "'");
+  if (v == "plane") {
+    if (!hits) throw InputError("", 0, "--residual", "'plane' needs --samples-from hits");
+    return mapper::Residual::kPointToPlane;
+  }
+  throw InputError("", 0, "--residual", "must be 'match', 'one-minus' or 'plane', got '" + v + "'");
 }
 
 inline const char* residual_name(mapper::Residual r) {
-  return r == mapper::Residual::kMatchPartial ? "match" : "one-minus";
+  switch (r) {
+    case mapper::Residual::kMatchPartial:
+      return "match";
+    case mapper::Residual::kOneMinusWorking:
+      return "one-minus";
+    case mapper::Residual::kPointToPlane:
+      return "plane";
+  }
+  return "?";
 }
 
 inline void add_residual_option(CLI::App& sub, std::string& residual) {
   sub.add_option("--residual", residual,
                  "match: P_partial - P_working through the same pyramid; one-minus: "
-                 "1 - P_working (Cartographer's); default: match on evidence, one-minus on hits");
+                 "1 - P_working (Cartographer's); plane (with --samples-from hits): each hit's "
+                 "distance to the other views' local plane; default: match on evidence, "
+                 "one-minus on hits");
 }
 
 /// --samples-from: "evidence" (the partial map's occupied cells against the working evidence

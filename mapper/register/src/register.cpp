@@ -10,8 +10,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "evg/core/error.hpp"
+#include "evg/register/plane_target.hpp"
 
 namespace evg::mapper {
 namespace {
@@ -180,6 +182,17 @@ PriorTerm make_prior(const Pose& T_init, const Vec3& centroid, double radius, st
   return p;
 }
 
+// The samples' centroid and RMS radius about it (at least 1 mm): where steps turn, and the
+// lever that puts rotations and translations on one scale.
+std::pair<Vec3, double> centroid_and_radius(const std::vector<Vec3>& points) {
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : points) centroid += p;
+  centroid /= double(points.size());
+  double radius_sq = 0;
+  for (const Vec3& p : points) radius_sq += (p - centroid).squaredNorm();
+  return {centroid, std::max(std::sqrt(radius_sq / double(points.size())), 1e-3)};
+}
+
 // The factor that turns the samples' cost into a negative log-likelihood beside a MotionPrior:
 // the direction of translation they fix best gets the information 1 / registration_sigma^2.
 double data_scale(const Linearization& lin, const RegisterParams& params) {
@@ -232,12 +245,9 @@ RegisterResult register_samples(const RegistrationTarget& target, const PartialS
     throw InputError("register", 0, "samples",
                      "the partial map has " + std::to_string(p_partial.size()) +
                          " occupied cells; at least 6 are needed");
-  Vec3 centroid = Vec3::Zero();
-  for (const Vec3& p : p_partial) centroid += p;
-  centroid /= double(p_partial.size());
-  double radius_sq = 0;
-  for (const Vec3& p : p_partial) radius_sq += (p - centroid).squaredNorm();
-  const double radius = std::max(std::sqrt(radius_sq / double(p_partial.size())), 1e-3);
+  const std::pair<Vec3, double> spread = centroid_and_radius(p_partial);
+  const Vec3 centroid = spread.first;
+  const double radius = spread.second;
 
   const PriorTerm prior_term =
       make_prior(T_init, centroid, radius, p_partial.size(), params, prior);
@@ -301,6 +311,141 @@ RegisterResult register_samples(const RegistrationTarget& target, const PartialS
   analyse(out, lin, radius, p_partial.size(), params);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+namespace {
+
+// The samples matched to their planes at pose T on `level` (each to the plane of the voxel it
+// falls in, if within the gate), linearized with those matches held: residual n . (q - c).
+Linearization linearize_planes(const PlaneTarget& planes, int level, const PartialSamples& s,
+                               const Pose& T, const Vec3& centre, const RegisterParams& params,
+                               std::size_t* matched) {
+  RegisterParams loss = params;
+  loss.loss = RobustLoss::kHuber;
+  loss.loss_scale = planes.loss_scale(level);
+  const double gate = planes.gate(level);
+  const Mat3 R = T.linear();
+  const Vec3 t = T.translation();
+  struct Acc {
+    Linearization lin;
+    std::size_t matched = 0;
+  };
+  const Acc acc = tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<std::size_t>(0, s.points.size(), 1024), Acc{},
+      [&](const tbb::blocked_range<std::size_t>& r, Acc a) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const Vec3 q = R * s.points[i] + t;
+          const LocalPlane* plane = planes.plane_at(level, q);
+          if (!plane) continue;
+          const double res = plane->normal.dot(q - plane->point);
+          if (std::abs(res) > gate) continue;
+          const double w = robust_weight(res, loss);
+          Vec6 J;
+          J.head<3>() = plane->normal;
+          J.tail<3>() = (q - centre).cross(plane->normal);
+          a.lin.H.selfadjointView<Eigen::Upper>().rankUpdate(J, w);
+          a.lin.g += w * res * J;
+          a.lin.cost += robust_rho(res, loss);
+          a.lin.weighted_sq += w * res * res;
+          a.lin.probability += 1;  // the share of samples matched to a plane
+          ++a.matched;
+        }
+        return a;
+      },
+      [](Acc a, const Acc& b) {
+        a.lin.H += b.lin.H;
+        a.lin.g += b.lin.g;
+        a.lin.cost += b.lin.cost;
+        a.lin.weighted_sq += b.lin.weighted_sq;
+        a.lin.probability += b.lin.probability;
+        a.matched += b.matched;
+        return a;
+      });
+  *matched = acc.matched;
+  return acc.lin;
+}
+
+// Point to plane, as ICP does it: match every sample to a plane, take one Gauss-Newton step
+// with the matches held, match again. Held matches give no reward for moving samples into
+// where more planes are, and a plane none for sliding along it.
+RegisterResult solve_planes(const PlaneTarget& planes, const PartialSamples& samples,
+                            const Pose& T_init, const Pose& from, const RegisterParams& params,
+                            const MotionPrior* prior) {
+  params.validate();
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<Vec3>& p = samples.points;
+  if (p.size() < 6)
+    throw InputError(
+        "register", 0, "samples",
+        "the partial map has " + std::to_string(p.size()) + " samples; at least 6 are needed");
+  const std::pair<Vec3, double> spread = centroid_and_radius(p);
+  const Vec3 centroid = spread.first;
+  const double radius = spread.second;
+  // The weak pull of prior_weight is meant beside probability residuals (about 1 / cell per
+  // metre); a distance residual's information is some 1e5 times smaller, so is the pull.
+  RegisterParams weak = params;
+  weak.prior_weight = params.prior_weight * planes.voxel_size(0) * planes.voxel_size(0);
+  const PriorTerm prior_term = make_prior(T_init, centroid, radius, p.size(), weak, prior);
+  const Vec3 pivot = prior_term.point;
+  RegisterResult out;
+  out.samples = p.size();
+  Pose T = from;
+  Linearization lin;
+  std::size_t matched = 0;
+  for (int level = std::min(params.levels, planes.levels()) - 1; level >= 0; --level) {
+    bool level_converged = false;
+    for (int it = 0; it < params.max_iterations; ++it) {
+      ++out.iterations;
+      const Vec3 centre = T * pivot;
+      lin = linearize_planes(planes, level, samples, T, centre, params, &matched);
+      if (matched < 6) break;
+      const double alpha = prior ? data_scale(lin, params) : 1.0;
+      Mat6 H = alpha * full(lin.H);
+      Vec6 g = alpha * lin.g;
+      prior_term.add(T, H, g);
+      const double top = std::max(H.diagonal().maxCoeff(), 1e-12);
+      for (int k = 0; k < 6; ++k) H(k, k) += 1e-9 * top;
+      const Vec6 d = -H.ldlt().solve(g);
+      T = apply_step(T, d, centre);
+      const double loose = level > 0 ? 0.05 * planes.voxel_size(level) : 0.0;
+      if (d.head<3>().norm() < std::max(params.translation_eps, loose) &&
+          d.tail<3>().norm() * radius < std::max(params.rotation_eps * radius, loose)) {
+        level_converged = true;
+        break;
+      }
+    }
+    if (level == 0) out.converged = level_converged;
+  }
+  out.T_working_partial = T;
+  out.rotation_centre = T * centroid;
+  lin = linearize_planes(planes, 0, samples, T, out.rotation_centre, params, &matched);
+  out.cost = lin.cost / double(p.size());
+  out.mean_probability = lin.probability / double(p.size());
+  analyse(out, lin, radius, std::max<std::size_t>(matched, 7), params);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace
+
+RegisterResult register_samples(const PlaneTarget& planes, const PartialSamples& samples,
+                                const Pose& T_init, const RegisterParams& params,
+                                const MotionPrior* prior) {
+  return solve_planes(planes, samples, T_init, T_init, params, prior);
+}
+
+RegisterResult register_samples(const RegistrationTarget& coarse, const PlaneTarget& planes,
+                                const PartialSamples& samples, const Pose& T_init,
+                                const RegisterParams& params, const MotionPrior* prior) {
+  RegisterParams first = params;
+  first.residual = Residual::kOneMinusWorking;
+  const RegisterResult a = register_samples(coarse, samples, T_init, first, prior);
+  // The planes start where the hit map ended; a stated prior still counts from the first guess.
+  RegisterResult b = solve_planes(planes, samples, prior ? T_init : a.T_working_partial,
+                                  a.T_working_partial, params, prior);
+  b.iterations += a.iterations;
+  b.seconds += a.seconds;
+  return b;
 }
 
 void check_same_grid(const GridSpec& partial, const GridSpec& working,

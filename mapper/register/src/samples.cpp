@@ -99,7 +99,7 @@ namespace {
 void set_targets(PartialSamples& out, const DenseGrid<float>& partial,
                  const RegisterParams& params) {
   const std::size_t n = out.points.size();
-  if (params.residual == Residual::kOneMinusWorking) {
+  if (params.residual != Residual::kMatchPartial) {  // 1 for one-minus; planes read none
     out.target.assign(std::size_t(params.levels), std::vector<float>(n, 1.0f));
     return;
   }

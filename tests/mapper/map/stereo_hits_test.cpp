@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <numeric>
-#include <random>
 
 #include "evg/register/register.hpp"
 #include "evg/testing/evidence_grid_synthetic.hpp"
@@ -109,30 +108,9 @@ TEST(PointSamples, AreCappedSpreadAndDeterministic) {
   EXPECT_EQ(all.points.front(), points.front());
 }
 
-// Points on the corner room's surfaces (the union's, not faces buried in another box), inside
-// `spec`, each moved by `T` and scattered by `noise_m` (a stereo hit's error, the same on both
-// sides of a surface).
 std::vector<Vec3> surface_points(const GridSpec& spec, const Pose& T, double noise_m, unsigned seed,
                                  int per_face) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  std::normal_distribution<double> n(0, noise_m > 0 ? noise_m : 1.0);
-  auto scatter = [&] { return noise_m > 0 ? Vec3(n(rng), n(rng), n(rng)) : Vec3::Zero(); };
-  const std::vector<test::Box> boxes = test::corner_room();
-  const Vec3 lo = spec.origin, hi = spec.max_corner();
-  std::vector<Vec3> out;
-  for (const test::Box& b : boxes)
-    for (int axis = 0; axis < 3; ++axis)
-      for (int side = 0; side < 2; ++side)
-        for (int k = 0; k < per_face; ++k) {
-          Vec3 p;
-          for (int a = 0; a < 3; ++a) p[a] = b.lo[a] + u(rng) * (b.hi[a] - b.lo[a]);
-          p[axis] = side ? b.hi[axis] : b.lo[axis];
-          if (std::abs(test::box_sdf(boxes, p)) > 1e-9) continue;
-          if (!((p.array() > lo.array()).all() && (p.array() < hi.array()).all())) continue;
-          out.push_back(T * (p + scatter()));
-        }
-  return out;
+  return test::surface_points(test::corner_room(), spec, T, noise_m, seed, per_face);
 }
 
 // Exact hits: the samples' ridge is the surface itself, apart from edges and corners, where

@@ -27,6 +27,9 @@ enum class Residual {
   /// 1 - P_working(T p), as Cartographer's Ceres scan matcher: pulls every sample to the
   /// nearest ridge of the smoothed working map, which lies behind a surface seen from one side.
   kOneMinusWorking,
+  /// The distance of a point sample to the working points' local plane (PlaneTarget, ICP's
+  /// point to plane): for the stereo hits against the working views' hits.
+  kPointToPlane,
 };
 
 /// How the working map's probability is read between cell centres.
@@ -172,6 +175,25 @@ struct PartialSamples {
 /// Registers prepared samples (partial frame) to a prepared working map from `T_init`, with the
 /// first guess's stated uncertainty when `prior` is given.
 [[nodiscard]] RegisterResult register_samples(const RegistrationTarget& target,
+                                              const PartialSamples& samples, const Pose& T_init,
+                                              const RegisterParams& params,
+                                              const MotionPrior* prior = nullptr);
+
+class PlaneTarget;
+/// Point to plane against the working points' local planes (plane_target.hpp), as ICP does it:
+/// each sample is matched to the plane of the voxel it falls in (within the gate), one
+/// Gauss-Newton step is taken with the matches held, and the samples are matched again; coarse
+/// to fine over the planes' levels. `samples.target` is not read. Its basin is about a voxel.
+[[nodiscard]] RegisterResult register_samples(const PlaneTarget& planes,
+                                              const PartialSamples& samples, const Pose& T_init,
+                                              const RegisterParams& params,
+                                              const MotionPrior* prior = nullptr);
+
+/// `coarse` (a hit map, residual 1 - P, its whole pyramid) brings the pose into the planes'
+/// basin, and the planes then give the pose, its information and covariance (metric: the
+/// residual is a distance). Iterations and seconds are the two stages' sums.
+[[nodiscard]] RegisterResult register_samples(const RegistrationTarget& coarse,
+                                              const PlaneTarget& planes,
                                               const PartialSamples& samples, const Pose& T_init,
                                               const RegisterParams& params,
                                               const MotionPrior* prior = nullptr);

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "evg/core/grid.hpp"
@@ -88,6 +89,32 @@ inline DenseGrid<float> evidence_grid(const GridSpec& spec, const std::vector<Bo
         g.at({i, j, k}) = evidence_of_distance(box_sdf(boxes, p), spec.cell_size);
       }
   return g;
+}
+
+/// Points on the surface of a union of boxes (faces buried in another box left out) inside
+/// `spec`: `per_face` uniform draws on every face, each moved by `T` and scattered by `noise_m`
+/// (a stereo hit's error, the same on both sides of a surface). Deterministic for a seed.
+inline std::vector<Vec3> surface_points(const std::vector<Box>& boxes, const GridSpec& spec,
+                                        const Pose& T, double noise_m, unsigned seed,
+                                        int per_face) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> n(0, noise_m > 0 ? noise_m : 1.0);
+  auto scatter = [&] { return noise_m > 0 ? Vec3(n(rng), n(rng), n(rng)) : Vec3::Zero(); };
+  const Vec3 lo = spec.origin, hi = spec.max_corner();
+  std::vector<Vec3> out;
+  for (const Box& b : boxes)
+    for (int axis = 0; axis < 3; ++axis)
+      for (int side = 0; side < 2; ++side)
+        for (int k = 0; k < per_face; ++k) {
+          Vec3 p;
+          for (int a = 0; a < 3; ++a) p[a] = b.lo[a] + u(rng) * (b.hi[a] - b.lo[a]);
+          p[axis] = side ? b.hi[axis] : b.lo[axis];
+          if (std::abs(box_sdf(boxes, p)) > 1e-9) continue;
+          if (!((p.array() > lo.array()).all() && (p.array() < hi.array()).all())) continue;
+          out.push_back(T * (p + scatter()));
+        }
+  return out;
 }
 
 }  // namespace evg::test
