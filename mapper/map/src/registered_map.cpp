@@ -67,6 +67,8 @@ RegisteredMap build_registered_map(const GridSpec& spec, const Rig& rig,
   raw.consistency_pass = false;
 
   const bool from_hits = samples_from == SamplesFrom::kHits;
+  if (params.residual == Residual::kPointToPlane && !from_hits)
+    throw InputError("register", 0, "residual", "point to plane needs the stereo hits");
   RegisteredMap out;
   DenseGrid<float> growing(from_hits ? GridSpec{{1, 1, 1}, spec.cell_size, spec.origin} : spec,
                            0.0f);

@@ -36,6 +36,13 @@ bool has_empty_neighbour(const DenseGrid<float>& g, const CellIndex& c, float em
   return false;
 }
 
+// The linear index of the block of edge `b` cells that holds cell c.
+std::uint64_t block_of(const CellIndex& c, int b, const CellIndex& blocks) {
+  return std::uint64_t(c.x() / b) +
+         std::uint64_t(blocks.x()) *
+             (std::uint64_t(c.y() / b) + std::uint64_t(blocks.y()) * std::uint64_t(c.z() / b));
+}
+
 std::vector<Candidate> candidates(const DenseGrid<float>& g, const RegisterParams& p) {
   const GridSpec& s = g.spec();
   const int b = p.spread_cells;
@@ -47,9 +54,7 @@ std::vector<Candidate> candidates(const DenseGrid<float>& g, const RegisterParam
       for (int i = 0; i < s.dims.x(); ++i) {
         const CellIndex c(i, j, k);
         if (!(g.at(c) > p.occupied_log_odds)) continue;
-        const std::uint64_t block =
-            std::uint64_t(i / b) + std::uint64_t(blocks.x()) *
-                                       (std::uint64_t(j / b) + std::uint64_t(blocks.y()) * (k / b));
+        const std::uint64_t block = block_of(c, b, blocks);
         out.push_back({std::uint32_t(s.linear(c)),
                        has_empty_neighbour(g, c, p.empty_log_odds) ? 0u : 1u, block});
       }
@@ -59,33 +64,37 @@ std::vector<Candidate> candidates(const DenseGrid<float>& g, const RegisterParam
   return all;
 }
 
+// Keeps at most `samples` candidates, dealt: tier first, then one per block per round (within a
+// block and tier a pseudo-random order ranks them), blocks in a fixed shuffled order; what is
+// kept is in the order of `cell`.
+void deal(std::vector<Candidate>& c, std::size_t samples) {
+  if (c.size() <= samples) return;
+  std::sort(c.begin(), c.end(), [](const Candidate& a, const Candidate& b) {
+    if (a.tier != b.tier) return a.tier < b.tier;
+    if (a.block != b.block) return a.block < b.block;
+    if (mix(a.cell) != mix(b.cell)) return mix(a.cell) < mix(b.cell);
+    return a.cell < b.cell;
+  });
+  for (std::size_t i = 1; i < c.size(); ++i)
+    if (c[i].tier == c[i - 1].tier && c[i].block == c[i - 1].block) c[i].rank = c[i - 1].rank + 1;
+  std::nth_element(c.begin(), c.begin() + std::ptrdiff_t(samples), c.end(),
+                   [](const Candidate& a, const Candidate& b) {
+                     if (a.tier != b.tier) return a.tier < b.tier;
+                     if (a.rank != b.rank) return a.rank < b.rank;
+                     if (a.block != b.block) return mix(a.block) < mix(b.block);
+                     return a.cell < b.cell;
+                   });
+  c.resize(samples);
+  std::sort(c.begin(), c.end(),
+            [](const Candidate& a, const Candidate& b) { return a.cell < b.cell; });
+}
+
 }  // namespace
 
 std::vector<Vec3> select_samples(const DenseGrid<float>& partial, const RegisterParams& params) {
   params.validate();
   std::vector<Candidate> c = candidates(partial, params);
-  if (c.size() > params.samples) {
-    // Within a block and tier, a pseudo-random order gives each cell its rank.
-    std::sort(c.begin(), c.end(), [](const Candidate& a, const Candidate& b) {
-      if (a.tier != b.tier) return a.tier < b.tier;
-      if (a.block != b.block) return a.block < b.block;
-      if (mix(a.cell) != mix(b.cell)) return mix(a.cell) < mix(b.cell);
-      return a.cell < b.cell;
-    });
-    for (std::size_t i = 1; i < c.size(); ++i)
-      if (c[i].tier == c[i - 1].tier && c[i].block == c[i - 1].block) c[i].rank = c[i - 1].rank + 1;
-    // Deal: tier first, then one cell per block per round, blocks in a fixed shuffled order.
-    std::nth_element(c.begin(), c.begin() + std::ptrdiff_t(params.samples), c.end(),
-                     [](const Candidate& a, const Candidate& b) {
-                       if (a.tier != b.tier) return a.tier < b.tier;
-                       if (a.rank != b.rank) return a.rank < b.rank;
-                       if (a.block != b.block) return mix(a.block) < mix(b.block);
-                       return a.cell < b.cell;
-                     });
-    c.resize(params.samples);
-    std::sort(c.begin(), c.end(),
-              [](const Candidate& a, const Candidate& b) { return a.cell < b.cell; });
-  }
+  deal(c, params.samples);
   std::vector<Vec3> out;
   out.reserve(c.size());
   const GridSpec& s = partial.spec();
@@ -127,44 +136,18 @@ PartialSamples prepare_point_samples(const std::vector<Vec3>& points, const Grid
   params.validate();
   if (params.residual == Residual::kMatchPartial && !own)
     throw InputError("register", 0, "residual", "match needs the partial's own map of its points");
-  struct Point {
-    std::uint32_t index;
-    std::uint64_t block;
-    std::uint32_t rank = 0;
-  };
   const int b = params.spread_cells;
   const CellIndex blocks = (spec.dims.array() + b - 1) / b;
-  std::vector<Point> c;
+  std::vector<Candidate> c;  // `cell` is the point's index; one tier
   c.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const CellIndex cell = spec.cell_of(points[i]);
-    if (!spec.contains(cell)) continue;
-    const std::uint64_t block =
-        std::uint64_t(cell.x() / b) +
-        std::uint64_t(blocks.x()) *
-            (std::uint64_t(cell.y() / b) + std::uint64_t(blocks.y()) * (cell.z() / b));
-    c.push_back({std::uint32_t(i), block});
+    if (spec.contains(cell)) c.push_back({std::uint32_t(i), 0u, block_of(cell, b, blocks)});
   }
-  if (c.size() > params.samples) {
-    std::sort(c.begin(), c.end(), [](const Point& x, const Point& y) {
-      if (x.block != y.block) return x.block < y.block;
-      if (mix(x.index) != mix(y.index)) return mix(x.index) < mix(y.index);
-      return x.index < y.index;
-    });
-    for (std::size_t i = 1; i < c.size(); ++i)
-      if (c[i].block == c[i - 1].block) c[i].rank = c[i - 1].rank + 1;
-    std::nth_element(c.begin(), c.begin() + std::ptrdiff_t(params.samples), c.end(),
-                     [](const Point& x, const Point& y) {
-                       if (x.rank != y.rank) return x.rank < y.rank;
-                       if (x.block != y.block) return mix(x.block) < mix(y.block);
-                       return x.index < y.index;
-                     });
-    c.resize(params.samples);
-  }
-  std::sort(c.begin(), c.end(), [](const Point& x, const Point& y) { return x.index < y.index; });
+  deal(c, params.samples);
   PartialSamples out;
   out.points.reserve(c.size());
-  for (const Point& k : c) out.points.push_back(points[k.index]);
+  for (const Candidate& k : c) out.points.push_back(points[k.cell]);
   if (own) {
     set_targets(out, *own, params);
   } else {

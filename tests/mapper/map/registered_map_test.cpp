@@ -257,6 +257,16 @@ TEST(RegisteredMap, AnOdometryPriorOfTheWrongLengthIsRefused) {
                InputError);
 }
 
+TEST(RegisteredMap, PointToPlaneOnTheEvidenceIsRefused) {
+  const Traverse r = run(Pose::Identity());
+  RegisterParams params;
+  params.residual = Residual::kPointToPlane;
+  EXPECT_THROW((void)build_registered_map(room_grid(), make_equilateral_rig({}), r.views, r.stops,
+                                          SensorModel(), MapOptions(), params, {}, {},
+                                          SamplesFrom::kEvidence),
+               InputError);
+}
+
 TEST(RegisteredMap, MismatchedStopNumbersAreRefused) {
   const Traverse r = run(Pose::Identity());
   std::vector<int> stops = r.stops;

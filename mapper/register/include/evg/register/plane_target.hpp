@@ -1,7 +1,7 @@
 #pragma once
-// The working points as local planes (docs/registration.md, "Point to plane"): the working
-// views' stereo hits binned into voxels; a voxel with enough points lying flat enough keeps
-// their plane. Point-to-plane registration against it has no pull along a surface, however
+// The working points as local planes (docs/registration.md, "Point to plane on the hits"): the
+// working views' stereo hits binned into voxels; a voxel with enough points lying flat enough
+// keeps their plane. Point-to-plane registration against it has no pull along a surface, however
 // unevenly the surface was seen.
 #include <cstdint>
 #include <string>
@@ -16,12 +16,11 @@ namespace evg::mapper {
 // The voxel, gate and flatness were chosen on the drifting development hallway (seed 1) from
 // 3, 4 and 8 cells, 2 and 3 voxels, and 0.08, 0.15, 0.3 and 0.5 (docs/registration.md).
 struct PlaneTargetParams {
-  int voxel_cells = 4;  ///< voxel edge on the finest level, in grid cells [cells]
-  int min_points = 6;   ///< a voxel with fewer points keeps no plane [1]
-  double max_flatness =
-      0.15;                   ///< a plane's smallest over middle covariance eigenvalue, at most [1]
-  double loss_voxels = 0.25;  ///< the robust loss turns at this share of the level's voxel [1]
-  double gate_voxels = 2.0;   ///< a point further than this from its voxel's plane is unmatched [1]
+  int voxel_cells = 4;         ///< voxel edge on the finest level, in grid cells [cells]
+  int min_points = 6;          ///< a voxel with fewer points keeps no plane [1]
+  double max_flatness = 0.15;  ///< smallest / middle covariance eigenvalue, at most [1]
+  double loss_voxels = 0.25;   ///< the robust loss turns at this share of the level's voxel [1]
+  double gate_voxels = 2.0;  ///< a point further than this from its voxel's plane is unmatched [1]
   void validate(const std::string& where = "plane target") const;
 };
 
