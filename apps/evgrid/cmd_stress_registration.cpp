@@ -294,6 +294,11 @@ void run_stress(const StressArgs& a) {
 
   const mapper::SensorModel model;
   const mapper::MapOptions options;
+  // On the hits, each view's hits are found once; each stop gathers its own and the others'.
+  std::map<std::size_t, std::vector<Vec3>> hits_of_view;
+  if (from_hits)
+    for (std::size_t v : ground)
+      hits_of_view[v] = mapper::stereo_hits({ranges.at(v)}, dataset.grid, model);
   std::vector<Stop> stop_info;
   std::vector<Trial> all;
   for (int s : stops) {
@@ -301,8 +306,16 @@ void run_stress(const StressArgs& a) {
     info.stop = s;
     info.views = by_stop.at(s);
     std::vector<ViewRanges> mine, others;
-    for (std::size_t v : ground)
-      (dataset.views[v].stop == s ? mine : others).push_back(ranges.at(v));
+    std::vector<Vec3> my_hits, other_hits;
+    for (std::size_t v : ground) {
+      const bool own = dataset.views[v].stop == s;
+      (own ? mine : others).push_back(ranges.at(v));
+      if (from_hits) {
+        const std::vector<Vec3>& h = hits_of_view.at(v);
+        std::vector<Vec3>& into = own ? my_hits : other_hits;
+        into.insert(into.end(), h.begin(), h.end());
+      }
+    }
     start = std::chrono::steady_clock::now();
     const DenseGrid<float> partial =
         mapper::build_map_from_ranges(dataset.grid, dataset.rig, mine, model, options);
@@ -323,24 +336,13 @@ void run_stress(const StressArgs& a) {
         mapper::occupied_cells_within(partial, info.rig, kRadiusMetres, params.occupied_log_odds);
     info.judged_cells = judged.size();
     start = std::chrono::steady_clock::now();
-    mapper::PartialSamples samples;
-    if (from_hits) {
-      const std::vector<Vec3> hits = mapper::stereo_hits(mine, dataset.grid, model);
-      if (params.residual == mapper::Residual::kMatchPartial) {
-        const DenseGrid<float> own = mapper::hit_map(dataset.grid, hits);
-        samples = mapper::prepare_point_samples(hits, dataset.grid, params, &own);
-      } else {
-        samples = mapper::prepare_point_samples(hits, dataset.grid, params);
-      }
-    } else {
-      samples = mapper::prepare_samples(partial, params);
-    }
+    const mapper::PartialSamples samples =
+        from_hits ? mapper::prepare_hit_samples(my_hits, dataset.grid, params)
+                  : mapper::prepare_samples(partial, params);
     info.prepare_seconds = seconds_since(start);
     info.samples = samples.points.size();
     start = std::chrono::steady_clock::now();
     const bool planes = params.residual == mapper::Residual::kPointToPlane;
-    const std::vector<Vec3> other_hits =
-        from_hits ? mapper::stereo_hits(others, dataset.grid, model) : std::vector<Vec3>{};
     const mapper::RegistrationTarget target =
         from_hits ? mapper::RegistrationTarget(mapper::hit_map(dataset.grid, other_hits), params)
                   : mapper::RegistrationTarget(working, params);

@@ -91,13 +91,7 @@ RegisteredMap build_registered_map(const GridSpec& spec, const Rig& rig,
                                          views.begin() + std::ptrdiff_t(end));
       PartialSamples samples;
       if (from_hits) {
-        const std::vector<Vec3> hits = stereo_hits(mine, spec, model);
-        if (params.residual == Residual::kMatchPartial) {
-          const DenseGrid<float> own = hit_map(spec, hits);
-          samples = prepare_point_samples(hits, spec, params, &own);
-        } else {
-          samples = prepare_point_samples(hits, spec, params);
-        }
+        samples = prepare_hit_samples(stereo_hits(mine, spec, model), spec, params);
       } else {
         DenseGrid<float> partial(spec, 0.0f);
         for (const ViewRanges& v : mine) add_view_evidence(partial, v, rig, model, raw);

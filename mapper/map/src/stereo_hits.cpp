@@ -48,4 +48,11 @@ DenseGrid<float> hit_map(const GridSpec& spec, const std::vector<Vec3>& hits) {
   return sum;
 }
 
+PartialSamples prepare_hit_samples(const std::vector<Vec3>& hits, const GridSpec& spec,
+                                   const RegisterParams& params) {
+  if (params.residual != Residual::kMatchPartial) return prepare_point_samples(hits, spec, params);
+  const DenseGrid<float> own = hit_map(spec, hits);
+  return prepare_point_samples(hits, spec, params, &own);
+}
+
 }  // namespace evg::mapper

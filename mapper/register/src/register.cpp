@@ -24,6 +24,15 @@ struct Linearization {
   double cost = 0;         // sum rho(r)
   double weighted_sq = 0;  // sum w r^2
   double probability = 0;  // sum P
+
+  Linearization& operator+=(const Linearization& o) {
+    H += o.H;
+    g += o.g;
+    cost += o.cost;
+    weighted_sq += o.weighted_sq;
+    probability += o.probability;
+    return *this;
+  }
 };
 
 double robust_rho(double r, const RegisterParams& p) {
@@ -68,14 +77,7 @@ Linearization linearize(const RegistrationTarget& target, int level, const Parti
         }
         return acc;
       },
-      [](Linearization a, const Linearization& b) {
-        a.H += b.H;
-        a.g += b.g;
-        a.cost += b.cost;
-        a.weighted_sq += b.weighted_sq;
-        a.probability += b.probability;
-        return a;
-      });
+      [](Linearization a, const Linearization& b) { return a += b; });
 }
 
 Mat6 full(const Mat6& upper) {
@@ -353,11 +355,7 @@ Linearization linearize_planes(const PlaneTarget& planes, int level, const Parti
         return a;
       },
       [](Acc a, const Acc& b) {
-        a.lin.H += b.lin.H;
-        a.lin.g += b.lin.g;
-        a.lin.cost += b.lin.cost;
-        a.lin.weighted_sq += b.lin.weighted_sq;
-        a.lin.probability += b.lin.probability;
+        a.lin += b.lin;
         a.matched += b.matched;
         return a;
       });
@@ -437,9 +435,7 @@ RegisterResult register_samples(const PlaneTarget& planes, const PartialSamples&
 RegisterResult register_samples(const RegistrationTarget& coarse, const PlaneTarget& planes,
                                 const PartialSamples& samples, const Pose& T_init,
                                 const RegisterParams& params, const MotionPrior* prior) {
-  RegisterParams first = params;
-  first.residual = Residual::kOneMinusWorking;
-  const RegisterResult a = register_samples(coarse, samples, T_init, first, prior);
+  const RegisterResult a = register_samples(coarse, samples, T_init, params, prior);
   // The planes start where the hit map ended; a stated prior still counts from the first guess.
   RegisterResult b = solve_planes(planes, samples, prior ? T_init : a.T_working_partial,
                                   a.T_working_partial, params, prior);

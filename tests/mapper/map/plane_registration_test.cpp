@@ -84,10 +84,7 @@ TEST(PlaneRegistration, AfterTheHitMapAFiveCentimetreThreeDegreeMoveEndsWithinTw
 }
 
 TEST(PlaneRegistration, ACorridorOfTwoWallsAndAFloorReportsItsAxisWeak) {
-  GridSpec s;
-  s.dims = CellIndex(256, 128, 64);
-  s.cell_size = 0.02;
-  s.origin = Vec3(0, 0, -0.04);
+  const GridSpec s{{256, 128, 64}, 0.02, {0, 0, -0.04}};
   const std::vector<test::Box> corridor = {
       {{-1, -1, -1}, {6, 6, 0}}, {{-1, -1, -1}, {6, 0.5, 2}}, {{-1, 2.0, -1}, {6, 6, 2}}};
   RegisterParams params;

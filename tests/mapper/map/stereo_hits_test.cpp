@@ -13,13 +13,8 @@
 namespace evg::mapper {
 namespace {
 
-GridSpec small_grid() {
-  GridSpec s;
-  s.dims = CellIndex(20, 20, 10);
-  s.cell_size = 0.1;
-  s.origin = Vec3(-1, -1, 0);
-  return s;
-}
+// 20 x 20 x 10 cells of 10 cm from (-1, -1, 0).
+GridSpec small_grid() { return GridSpec{{20, 20, 10}, 0.1, {-1, -1, 0}}; }
 
 // A ray from `origin` along `direction` whose curve dips at `range` (flat neighbours: the
 // parabola's vertex is the hypothesis itself) among hypotheses 0.1 m apart.

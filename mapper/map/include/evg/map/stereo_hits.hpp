@@ -9,6 +9,7 @@
 #include "evg/core/grid.hpp"
 #include "evg/core/match_curve.hpp"
 #include "evg/evidence/sensor_model.hpp"
+#include "evg/register/register.hpp"
 
 namespace evg::mapper {
 
@@ -22,5 +23,11 @@ namespace evg::mapper {
 /// cell holds log(1 + its sum), so that RegistrationTarget's probability rises with the hits
 /// near a cell without saturating where hundreds lie. Deterministic (hits are added in order).
 [[nodiscard]] DenseGrid<float> hit_map(const GridSpec& spec, const std::vector<Vec3>& hits);
+
+/// A stop's hits as registration samples (prepare_point_samples), aiming at the stop's own hit
+/// map with Residual::kMatchPartial and at 1 otherwise.
+[[nodiscard]] PartialSamples prepare_hit_samples(const std::vector<Vec3>& hits,
+                                                 const GridSpec& spec,
+                                                 const RegisterParams& params);
 
 }  // namespace evg::mapper
