@@ -194,6 +194,24 @@ TEST(Learn, ImprovesABadStartAndResumesExactly) {
   EXPECT_EQ(plot.width, 640);
 }
 
+// BOBYQA moves a first point within its first step (a tenth of the box) of a bound before it
+// evaluates it; the start model is evaluated first all the same, and the budget holds.
+TEST(Learn, TheFirstEvaluationIsTheStartModelEvenNextToABound) {
+  SensorModel start;
+  start.empty_weight = 0.06;  // 0.005 of its box [0.05, 2] above the lower bound
+  LearnOptions o = quick_options();
+  o.parameters = learned_parameters_by_name({"empty_weight"});
+  o.max_evals = 3;
+  const LearnResult r = learn_sensor_model(scene(), start, o, "", false);
+  ASSERT_EQ(r.history.size(), 3u);
+  EXPECT_EQ(r.history[0].values[0], 0.06);
+  EXPECT_DOUBLE_EQ(r.history[0].criterion.score,
+                   evaluate_criterion(scene(), start, o).score);
+  EXPECT_EQ(r.stop_reason, "evaluation budget reached");
+  for (std::size_t i = 1; i < r.history.size(); ++i)
+    EXPECT_NE(r.history[i].values[0], 0.06) << "evaluation " << i << " repeats the start";
+}
+
 TEST(LearnCheckpoint, RejectsOtherParametersAndCorruptFiles) {
   test::TempDir tmp;
   const auto params = learned_parameters_by_name({"occupied_weight"});
