@@ -100,19 +100,16 @@ RegisteredMap build_registered_map(const GridSpec& spec, const Rig& rig,
       if (samples.points.size() >= 6) {
         const MotionPrior prior{odometry.sigma, use_prior ? odometry.rig_position[first] : Vec3()};
         const MotionPrior* stated = use_prior ? &prior : nullptr;
-        RegisterResult r;
-        if (params.residual == Residual::kPointToPlane) {
-          // The hit map brings the stop into the planes' basin; the planes then hold only
-          // what the surfaces fix, and the odometry the rest (docs/registration.md).
-          r = register_samples(RegistrationTarget(hit_map(spec, growing_hits), params),
-                               PlaneTarget(growing_hits, spec, params.levels), samples, correction,
-                               params, stated);
-        } else {
-          const RegistrationTarget target =
-              from_hits ? RegistrationTarget(hit_map(spec, growing_hits), params)
-                        : RegistrationTarget(growing, params);
-          r = register_samples(target, samples, correction, params, stated);
-        }
+        const RegistrationTarget target =
+            from_hits ? RegistrationTarget(hit_map(spec, growing_hits), params)
+                      : RegistrationTarget(growing, params);
+        // Point to plane: the hit map brings the stop into the planes' basin; the planes then
+        // hold only what the surfaces fix, and the odometry the rest (docs/registration.md).
+        const RegisterResult r =
+            params.residual == Residual::kPointToPlane
+                ? register_samples(target, PlaneTarget(growing_hits, spec, params.levels), samples,
+                                   correction, params, stated)
+                : register_samples(target, samples, correction, params, stated);
         correction = r.T_working_partial;
         stop.registered = true;
         stop.converged = r.converged;
