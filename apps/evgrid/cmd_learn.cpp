@@ -29,6 +29,7 @@ struct LearnArgs {
   std::string algorithm = "bobyqa";
   int max_evals = 80, stride = 2;
   double unknown_penalty = 200.0, miss_penalty = 200.0, prediction_weight = 0.0;
+  double contradiction_penalty = 0.0;
   bool resume = false, no_overhead = false, no_training_camera = false, no_prior_probe = false;
 };
 
@@ -94,6 +95,7 @@ mapper::LearnOptions learn_options(const LearnArgs& a) {
   o.unknown_penalty = a.unknown_penalty;
   o.miss_penalty = a.miss_penalty;
   o.prediction_weight = a.prediction_weight;
+  o.contradiction_penalty = a.contradiction_penalty;
   o.prior_probe = !a.no_prior_probe;
   o.validate();
   return o;
@@ -108,10 +110,11 @@ void print_evaluation(const mapper::LearnEvaluation& e, std::size_t i, bool resu
                   c.prediction_cost, 100 * c.predicted_fraction, c.prediction_error);
   std::fprintf(stderr,
                "eval %3zu/%d  score %8.2f  best %8.2f  (lean %.1f, fat %.1f grey^2, unknown "
-               "%.1f%%, miss %.1f%%%s)  %.1f s (map %.1f, colour %.1f)%s\n",
+               "%.1f%%, miss %.1f%%%s, contradicted %.2f%%)  %.1f s (map %.1f, colour %.1f)%s\n",
                i + 1, max, c.score, best, c.upper_variance, c.lower_variance,
-               100 * c.unknown_fraction, 100 * c.miss_fraction, prediction, c.seconds,
-               c.map_seconds, c.colour_seconds, resumed ? "  [resumed]" : "");
+               100 * c.unknown_fraction, 100 * c.miss_fraction, prediction,
+               100 * c.contradicted_fraction, c.seconds, c.map_seconds, c.colour_seconds,
+               resumed ? "  [resumed]" : "");
 }
 
 /// Whether some training view belongs to a stop of the learning views.
@@ -209,6 +212,8 @@ void setup(CLI::App& sub) {
   sub.add_option("--miss-penalty", a->miss_penalty, "grey^2 per fraction of rays missing");
   sub.add_option("--prediction-weight", a->prediction_weight,
                  "weight of predicting the training camera's images from the others (0: off)");
+  sub.add_option("--contradiction-penalty", a->contradiction_penalty,
+                 "grey^2 per fraction of the rays' best matches in cells called empty (0: off)");
   sub.add_flag("--no-overhead", a->no_overhead, "leave the overhead views out");
   sub.add_flag("--no-training-camera", a->no_training_camera,
                "leave the training camera's views out (docs/dataset.md)");

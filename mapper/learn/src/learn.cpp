@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "evg/core/error.hpp"
+#include "evg/map/stereo_hits.hpp"
 
 namespace evg::mapper {
 namespace {
@@ -31,6 +32,28 @@ double unknown_fraction(const DenseGrid<float>& grid, const Thresholds& t) {
         return Counts{a.first + b.first, a.second + b.second};
       });
   return c.first ? double(c.second) / double(c.first) : 1.0;
+}
+
+/// Fraction of `hits` (those inside the grid) whose cell the thresholds call empty.
+double contradicted_fraction(const DenseGrid<float>& grid, const std::vector<Vec3>& hits,
+                             const Thresholds& t) {
+  using Counts = std::pair<std::size_t, std::size_t>;  // inside, in an empty cell
+  const GridSpec& spec = grid.spec();
+  const Counts c = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, hits.size(), 1 << 14), Counts{0, 0},
+      [&](const tbb::blocked_range<std::size_t>& r, Counts acc) {
+        for (std::size_t n = r.begin(); n != r.end(); ++n) {
+          const CellIndex cell = spec.cell_of(hits[n]);
+          if (!spec.contains(cell)) continue;
+          ++acc.first;
+          if (t.classify(grid.at(cell)) == CellClass::kEmpty) ++acc.second;
+        }
+        return acc;
+      },
+      [](Counts a, const Counts& b) {
+        return Counts{a.first + b.first, a.second + b.second};
+      });
+  return c.first ? double(c.second) / double(c.first) : 0.0;
 }
 
 }  // namespace
@@ -80,6 +103,8 @@ void LearnOptions::validate() const {
   if (pixel_stride < 1) throw InputError("", 0, "pixel_stride", "must be at least 1");
   if (!(prediction_weight >= 0 && prediction_weight <= 100))
     throw InputError("", 0, "prediction_weight", "must be in [0, 100]");
+  if (!(contradiction_penalty >= 0))
+    throw InputError("", 0, "contradiction_penalty", "must be >= 0");
 }
 
 Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
@@ -124,9 +149,12 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
   c.lower_variance = lower.mean_variance;
   c.unknown_fraction = unknown_fraction(grid, options.thresholds);
   c.miss_fraction = 1.0 - 0.5 * (upper.hit_fraction + lower.hit_fraction);
+  c.contradicted_fraction =
+      contradicted_fraction(grid, stereo_hits(data.ranges, data.spec, model), options.thresholds);
   c.score = 0.5 * (c.upper_variance + c.lower_variance) +
             options.unknown_penalty * c.unknown_fraction + options.miss_penalty * c.miss_fraction +
-            options.prediction_weight * c.prediction_cost;
+            options.prediction_weight * c.prediction_cost +
+            options.contradiction_penalty * c.contradicted_fraction;
   using Seconds = std::chrono::duration<double>;
   c.seconds = Seconds(std::chrono::steady_clock::now() - start).count();
   c.map_seconds = Seconds(mapped - start).count();

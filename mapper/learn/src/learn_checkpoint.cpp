@@ -21,6 +21,7 @@ nlohmann::json criterion_json(const Criterion& c) {
           {"prediction_error", c.prediction_error},
           {"predicted_fraction", c.predicted_fraction},
           {"prediction_cost", c.prediction_cost},
+          {"contradicted_fraction", c.contradicted_fraction},
           {"seconds", c.seconds},
           {"map_seconds", c.map_seconds},
           {"colour_seconds", c.colour_seconds}};
@@ -53,6 +54,8 @@ LearnEvaluation evaluation_of(const nlohmann::json& e, std::size_t n, const std:
   if (e.contains("predicted_fraction"))
     c.predicted_fraction = number(e, "predicted_fraction", path);
   if (e.contains("prediction_cost")) c.prediction_cost = number(e, "prediction_cost", path);
+  if (e.contains("contradicted_fraction"))
+    c.contradicted_fraction = number(e, "contradicted_fraction", path);
   if (e.contains("colour_seconds")) c.colour_seconds = number(e, "colour_seconds", path);
   return out;
 }
@@ -64,14 +67,16 @@ std::string criterion_inputs(const LearnData& data, const LearnOptions& options)
   for (const ColourSource& s : data.sources)
     images.push_back(s.view_id + ":" + io::to_string(s.kind));
   for (const ViewRanges& r : data.ranges) ranged.push_back(r.view_id);
-  const nlohmann::json j = {{"images", images},
-                            {"ranged_views", ranged},
-                            {"pixel_stride", options.pixel_stride},
-                            {"thresholds", {options.thresholds.occupied, options.thresholds.empty}},
-                            {"unknown_penalty", options.unknown_penalty},
-                            {"miss_penalty", options.miss_penalty},
-                            {"prediction_weight", options.prediction_weight},
-                            {"prior_probe", options.prior_probe}};
+  nlohmann::json j = {{"images", images},
+                      {"ranged_views", ranged},
+                      {"pixel_stride", options.pixel_stride},
+                      {"thresholds", {options.thresholds.occupied, options.thresholds.empty}},
+                      {"unknown_penalty", options.unknown_penalty},
+                      {"miss_penalty", options.miss_penalty},
+                      {"prediction_weight", options.prediction_weight},
+                      {"prior_probe", options.prior_probe}};
+  // Recorded only when on, so that checkpoints from before the term still resume.
+  if (options.contradiction_penalty > 0) j["contradiction_penalty"] = options.contradiction_penalty;
   return j.dump();
 }
 
@@ -125,12 +130,17 @@ std::vector<LearnEvaluation> read_learn_checkpoint(const std::string& path,
   if (!inputs.empty() && j.contains("criterion_inputs")) {
     const nlohmann::json want = nlohmann::json::parse(inputs);
     const nlohmann::json& have = j["criterion_inputs"];
+    const auto refuse = [&](const std::string& key) {
+      throw InputError(path, 0, "criterion_inputs." + key,
+                       "the checkpoint was made with other " + key +
+                           " than this run's; resume with the options it began with, or "
+                           "use a new one");
+    };
     for (const auto& [key, value] : want.items())
-      if (!have.is_object() || !have.contains(key) || have[key] != value)
-        throw InputError(path, 0, "criterion_inputs." + key,
-                         "the checkpoint was made with other " + key +
-                             " than this run's; resume with the options it began with, or "
-                             "use a new one");
+      if (!have.is_object() || !have.contains(key) || have[key] != value) refuse(key);
+    // A key recorded only when on (contradiction_penalty) must not be on in one run alone.
+    for (const auto& [key, value] : have.items())
+      if (!want.contains(key)) refuse(key);
   }
   std::vector<LearnEvaluation> out;
   if (!j.contains("evaluations") || !j["evaluations"].is_array())

@@ -160,6 +160,35 @@ TEST(LearnCriterion, PredictingTheTrainingImagesPricesAnEmptyGrid) {
   EXPECT_THROW((void)evaluate_criterion(scene(), SensorModel{}, o), InputError);  // none held out
 }
 
+// Contradiction: the views' best matches that lie in cells the map calls empty. On the wall
+// every match is where the wall is, and the hand-set model keeps them all; a model that carves
+// five times harder eats into the wall's face. A third view whose matches all fall 30% short
+// puts a phantom in front of the wall, in space the other two views' rays carve.
+TEST(LearnCriterion, MatchesInCellsCalledEmptyAreContradicted) {
+  LearnOptions o = quick_options();
+  EXPECT_EQ(evaluate_criterion(scene(), SensorModel{}, o).contradicted_fraction, 0.0);
+  SensorModel carving;
+  carving.empty_weight = 2.0;
+  const Criterion clean = evaluate_criterion(scene(), carving, o);
+  EXPECT_GT(clean.contradicted_fraction, 0.02);
+  LearnData phantom = scene();
+  for (RangedFeature& f : phantom.ranges.back().features)
+    for (float& r : f.ranges) r *= 0.7f;
+  const Criterion short_view = evaluate_criterion(phantom, carving, o);
+  const double third =
+      double(phantom.ranges.back().features.size()) /
+      double(phantom.ranges[0].features.size() + phantom.ranges[1].features.size() +
+             phantom.ranges[2].features.size());
+  EXPECT_GT(short_view.contradicted_fraction, clean.contradicted_fraction + 0.4 * third);
+  EXPECT_LE(short_view.contradicted_fraction, third + 1e-9);
+  // Off by default; weighed into the score when on.
+  o.contradiction_penalty = 1000.0;
+  const Criterion priced = evaluate_criterion(phantom, carving, o);
+  EXPECT_NEAR(priced.score - short_view.score, 1000.0 * short_view.contradicted_fraction, 1e-6);
+  o.contradiction_penalty = -1.0;
+  EXPECT_THROW(o.validate(), InputError);
+}
+
 TEST(LearnOptions, RejectBadValuesByName) {
   LearnOptions o;
   o.algorithm = "newton";
@@ -205,8 +234,7 @@ TEST(Learn, TheFirstEvaluationIsTheStartModelEvenNextToABound) {
   const LearnResult r = learn_sensor_model(scene(), start, o, "", false);
   ASSERT_EQ(r.history.size(), 3u);
   EXPECT_EQ(r.history[0].values[0], 0.06);
-  EXPECT_DOUBLE_EQ(r.history[0].criterion.score,
-                   evaluate_criterion(scene(), start, o).score);
+  EXPECT_DOUBLE_EQ(r.history[0].criterion.score, evaluate_criterion(scene(), start, o).score);
   EXPECT_EQ(r.stop_reason, "evaluation budget reached");
   for (std::size_t i = 1; i < r.history.size(); ++i)
     EXPECT_NE(r.history[i].values[0], 0.06) << "evaluation " << i << " repeats the start";
@@ -246,6 +274,12 @@ TEST(LearnCheckpoint, RefusesAResumeWithOtherImagesOrCriterionOptions) {
   LearnData fewer = scene();
   fewer.sources.pop_back();  // as --no-overhead or --no-training-camera would
   EXPECT_EQ(refusal(fewer, o), "criterion_inputs.images");
+  LearnOptions priced = o;  // the contradiction price, recorded only when on, either way round
+  priced.contradiction_penalty = 100.0;
+  EXPECT_EQ(refusal(scene(), priced), "criterion_inputs.contradiction_penalty");
+  (void)learn_sensor_model(scene(), SensorModel{}, priced, cp, false);
+  EXPECT_EQ(refusal(scene(), o), "criterion_inputs.contradiction_penalty");
+  (void)learn_sensor_model(scene(), SensorModel{}, o, cp, false);
   // A checkpoint from before the inputs were recorded still resumes.
   write_learn_checkpoint(cp, o.parameters, read_learn_checkpoint(cp, o.parameters));
   EXPECT_EQ(refusal(fewer, o), "(none)");

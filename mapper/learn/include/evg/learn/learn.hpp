@@ -45,6 +45,9 @@ struct LearnOptions {
   /// Weight of the training-camera prediction term [1]; 0: off. When on, the lean grid is
   /// painted without the training images, which it must then predict (docs/learning.md).
   double prediction_weight = 0.0;
+  /// [grey^2] per unit fraction of the learning rays' best matches that land in a cell the map
+  /// calls empty: the views' own surfaces carved away by other rays (docs/learning.md); 0: off.
+  double contradiction_penalty = 0.0;
   int pixel_stride = 2;     ///< colour from every n-th pixel (speed)
   bool prior_probe = true;  ///< map with the Prior Probe (learns its scale)
   void validate() const;    ///< throws evg::InputError naming the field
@@ -70,9 +73,12 @@ struct Criterion {
   double prediction_error = 0;
   double predicted_fraction = 0;
   double prediction_cost = 0;  ///< the term weighed: ImagePrediction::mean_cost_grey2
-  double seconds = 0;          ///< wall time of the evaluation [s]
-  double map_seconds = 0;      ///< of which mapping (evidence) [s]
-  double colour_seconds = 0;   ///< of which colouring both grids [s]
+  /// Of the learning rays' best matches inside the grid (stereo_hits), the fraction whose cell
+  /// the map calls empty. Computed always, weighed by contradiction_penalty.
+  double contradicted_fraction = 0;
+  double seconds = 0;         ///< wall time of the evaluation [s]
+  double map_seconds = 0;     ///< of which mapping (evidence) [s]
+  double colour_seconds = 0;  ///< of which colouring both grids [s]
 };
 
 /// Maps and colours one model (the unit learning repeats).
