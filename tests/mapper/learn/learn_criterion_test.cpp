@@ -161,9 +161,9 @@ TEST(LearnCriterion, PredictingTheTrainingImagesPricesAnEmptyGrid) {
 }
 
 // Contradiction: the views' best matches that lie in cells the map calls empty. On the wall
-// every match is where the wall is, and the hand-set model keeps them all; a model that carves
-// five times harder eats into the wall's face. A third view whose matches all fall 30% short
-// puts a phantom in front of the wall, in space the other two views' rays carve.
+// every match is where the wall is, and the hand-set model keeps them all; a model whose empty
+// weight is ten times the hand-set one eats into the wall's face. A third view whose matches all
+// fall 30% short puts a phantom in front of the wall, in space the other two views' rays carve.
 TEST(LearnCriterion, MatchesInCellsCalledEmptyAreContradicted) {
   LearnOptions o = quick_options();
   EXPECT_EQ(evaluate_criterion(scene(), SensorModel{}, o).contradicted_fraction, 0.0);
@@ -175,12 +175,12 @@ TEST(LearnCriterion, MatchesInCellsCalledEmptyAreContradicted) {
   for (RangedFeature& f : phantom.ranges.back().features)
     for (float& r : f.ranges) r *= 0.7f;
   const Criterion short_view = evaluate_criterion(phantom, carving, o);
-  const double third =
+  const double short_share =
       double(phantom.ranges.back().features.size()) /
       double(phantom.ranges[0].features.size() + phantom.ranges[1].features.size() +
              phantom.ranges[2].features.size());
-  EXPECT_GT(short_view.contradicted_fraction, clean.contradicted_fraction + 0.4 * third);
-  EXPECT_LE(short_view.contradicted_fraction, third + 1e-9);
+  EXPECT_GT(short_view.contradicted_fraction, clean.contradicted_fraction + 0.4 * short_share);
+  EXPECT_LE(short_view.contradicted_fraction, short_share + 1e-9);
   // Off by default; weighed into the score when on.
   o.contradiction_penalty = 1000.0;
   const Criterion priced = evaluate_criterion(phantom, carving, o);
