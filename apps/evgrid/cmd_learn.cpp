@@ -30,6 +30,7 @@ struct LearnArgs {
   int max_evals = 80, stride = 2;
   double unknown_penalty = 200.0, miss_penalty = 200.0, prediction_weight = 0.0;
   double contradiction_penalty = 0.0;
+  bool contradiction_held_out = false;
   bool resume = false, no_overhead = false, no_training_camera = false, no_prior_probe = false;
 };
 
@@ -96,6 +97,7 @@ mapper::LearnOptions learn_options(const LearnArgs& a) {
   o.miss_penalty = a.miss_penalty;
   o.prediction_weight = a.prediction_weight;
   o.contradiction_penalty = a.contradiction_penalty;
+  o.contradiction_held_out = a.contradiction_held_out;
   o.prior_probe = !a.no_prior_probe;
   o.validate();
   return o;
@@ -166,6 +168,7 @@ void run_learn(const LearnArgs& a) {
   sel.include_overhead = !a.no_overhead;
   sel.include_training = !a.no_training_camera;
   for (std::size_t v : views) sel.view_ids.push_back(ds.views[v].id);
+  for (std::size_t v : views) data.ranges_stops.push_back(ds.views[v].stop);
   data.sources = mapper::load_colour_sources(ds, sel, progress_printer());
   std::fprintf(stderr, "learning %zu parameters on %zu views (%zu images), %d evaluations\n",
                options.parameters.size(), views.size(), data.sources.size(), options.max_evals);
@@ -214,6 +217,8 @@ void setup(CLI::App& sub) {
                  "weight of predicting the training camera's images from the others (0: off)");
   sub.add_option("--contradiction-penalty", a->contradiction_penalty,
                  "grey^2 per fraction of the rays' best matches in cells called empty (0: off)");
+  sub.add_flag("--contradiction-held-out", a->contradiction_held_out,
+               "count each half of the learning stops' matches against the other half's map");
   sub.add_flag("--no-overhead", a->no_overhead, "leave the overhead views out");
   sub.add_flag("--no-training-camera", a->no_training_camera,
                "leave the training camera's views out (docs/dataset.md)");

@@ -5,6 +5,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -34,26 +35,62 @@ double unknown_fraction(const DenseGrid<float>& grid, const Thresholds& t) {
   return c.first ? double(c.second) / double(c.first) : 1.0;
 }
 
-/// Fraction of `hits` (those inside the grid) whose cell the thresholds call empty.
-double contradicted_fraction(const DenseGrid<float>& grid, const std::vector<Vec3>& hits,
-                             const Thresholds& t) {
-  using Counts = std::pair<std::size_t, std::size_t>;  // inside, in an empty cell
+/// Of `hits` (those inside the grid), how many lie inside and how many in a cell called empty.
+struct HitCounts {
+  std::size_t inside = 0, empty = 0;
+};
+HitCounts hits_in_empty_cells(const DenseGrid<float>& grid, const std::vector<Vec3>& hits,
+                              const Thresholds& t) {
   const GridSpec& spec = grid.spec();
-  const Counts c = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, hits.size(), 1 << 14), Counts{0, 0},
-      [&](const tbb::blocked_range<std::size_t>& r, Counts acc) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, hits.size(), 1 << 14), HitCounts{},
+      [&](const tbb::blocked_range<std::size_t>& r, HitCounts acc) {
         for (std::size_t n = r.begin(); n != r.end(); ++n) {
           const CellIndex cell = spec.cell_of(hits[n]);
           if (!spec.contains(cell)) continue;
-          ++acc.first;
-          if (t.classify(grid.at(cell)) == CellClass::kEmpty) ++acc.second;
+          ++acc.inside;
+          if (t.classify(grid.at(cell)) == CellClass::kEmpty) ++acc.empty;
         }
         return acc;
       },
-      [](Counts a, const Counts& b) {
-        return Counts{a.first + b.first, a.second + b.second};
+      [](HitCounts a, const HitCounts& b) {
+        return HitCounts{a.inside + b.inside, a.empty + b.empty};
       });
-  return c.first ? double(c.second) / double(c.first) : 0.0;
+}
+
+double fraction(const HitCounts& c) { return c.inside ? double(c.empty) / double(c.inside) : 0.0; }
+
+/// The learning views in two halves by alternate stops (in order of first appearance).
+std::array<std::vector<ViewRanges>, 2> halves_by_stop(const LearnData& data) {
+  if (!data.ranges_stops.empty() && data.ranges_stops.size() != data.ranges.size())
+    throw ShapeError("learning: " + std::to_string(data.ranges_stops.size()) + " stops for " +
+                     std::to_string(data.ranges.size()) + " ranged views");
+  std::array<std::vector<ViewRanges>, 2> out;
+  std::vector<int> stops;  // distinct, in order of first appearance
+  for (std::size_t i = 0; i < data.ranges.size(); ++i) {
+    const int stop = data.ranges_stops.empty() ? int(i) : data.ranges_stops[i];
+    auto it = std::find(stops.begin(), stops.end(), stop);
+    const std::size_t rank = std::size_t(it - stops.begin());
+    if (it == stops.end()) stops.push_back(stop);
+    out[rank % 2].push_back(data.ranges[i]);
+  }
+  return out;
+}
+
+/// Each half's best matches against the map of the other half's views.
+double held_out_contradiction(const LearnData& data, const SensorModel& model,
+                              const MapOptions& map_options, const Thresholds& t) {
+  const auto halves = halves_by_stop(data);
+  HitCounts total;
+  for (int h = 0; h < 2; ++h) {
+    if (halves[h].empty() || halves[1 - h].empty()) continue;
+    const DenseGrid<float> other =
+        build_map_from_ranges(data.spec, data.rig, halves[1 - h], model, map_options);
+    const HitCounts c = hits_in_empty_cells(other, stereo_hits(halves[h], data.spec, model), t);
+    total.inside += c.inside;
+    total.empty += c.empty;
+  }
+  return fraction(total);
 }
 
 }  // namespace
@@ -150,7 +187,10 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
   c.unknown_fraction = unknown_fraction(grid, options.thresholds);
   c.miss_fraction = 1.0 - 0.5 * (upper.hit_fraction + lower.hit_fraction);
   c.contradicted_fraction =
-      contradicted_fraction(grid, stereo_hits(data.ranges, data.spec, model), options.thresholds);
+      options.contradiction_held_out
+          ? held_out_contradiction(data, model, map_options, options.thresholds)
+          : fraction(hits_in_empty_cells(grid, stereo_hits(data.ranges, data.spec, model),
+                                         options.thresholds));
   c.score = 0.5 * (c.upper_variance + c.lower_variance) +
             options.unknown_penalty * c.unknown_fraction + options.miss_penalty * c.miss_fraction +
             options.prediction_weight * c.prediction_cost +

@@ -77,6 +77,7 @@ std::string criterion_inputs(const LearnData& data, const LearnOptions& options)
                       {"prior_probe", options.prior_probe}};
   // Recorded only when on, so that checkpoints from before the term still resume.
   if (options.contradiction_penalty > 0) j["contradiction_penalty"] = options.contradiction_penalty;
+  if (options.contradiction_held_out) j["contradiction_held_out"] = true;
   return j.dump();
 }
 

@@ -189,6 +189,36 @@ TEST(LearnCriterion, MatchesInCellsCalledEmptyAreContradicted) {
   EXPECT_THROW(o.validate(), InputError);
 }
 
+// Held out, each half of the stops' matches meet the other half's map only, so a match has no
+// occupied evidence of its own ray: the hand-set model still keeps every wall match, but the
+// short view's phantom, which its own rays hold up in the full map, is carved by the others.
+TEST(LearnCriterion, HeldOutContradictionGivesNoMatchItsOwnSupport) {
+  LearnOptions own = quick_options(), held = own;
+  held.contradiction_held_out = true;
+  EXPECT_EQ(evaluate_criterion(scene(), SensorModel{}, held).contradicted_fraction, 0.0);
+  LearnData phantom = scene();
+  for (RangedFeature& f : phantom.ranges.back().features)
+    for (float& r : f.ranges) r *= 0.7f;
+  const double short_share =
+      double(phantom.ranges.back().features.size()) /
+      double(phantom.ranges[0].features.size() + phantom.ranges[1].features.size() +
+             phantom.ranges[2].features.size());
+  const double kept = evaluate_criterion(phantom, SensorModel{}, own).contradicted_fraction;
+  // Halves by stop: the first two views at one stop, the short one alone at the other, so its
+  // matches meet the map of both true views, whose rays carve where the phantom lies.
+  phantom.ranges_stops = {4, 4, 9};
+  const double carved = evaluate_criterion(phantom, SensorModel{}, held).contradicted_fraction;
+  EXPECT_LT(kept, 0.01);
+  EXPECT_GT(carved, kept + 0.6 * short_share);
+  EXPECT_LE(carved, short_share + 1e-9);
+  // Without stops every view is its own: halves {0, 2} and {1}; view 1 carves less of the
+  // phantom, but more than nothing.
+  phantom.ranges_stops.clear();
+  EXPECT_GT(evaluate_criterion(phantom, SensorModel{}, held).contradicted_fraction, kept);
+  phantom.ranges_stops = {4, 9};
+  EXPECT_THROW((void)evaluate_criterion(phantom, SensorModel{}, held), ShapeError);
+}
+
 TEST(LearnOptions, RejectBadValuesByName) {
   LearnOptions o;
   o.algorithm = "newton";
@@ -279,6 +309,9 @@ TEST(LearnCheckpoint, RefusesAResumeWithOtherImagesOrCriterionOptions) {
   EXPECT_EQ(refusal(scene(), priced), "criterion_inputs.contradiction_penalty");
   (void)learn_sensor_model(scene(), SensorModel{}, priced, cp, false);
   EXPECT_EQ(refusal(scene(), o), "criterion_inputs.contradiction_penalty");
+  LearnOptions held_out = priced;  // the held-out count, recorded only when on
+  held_out.contradiction_held_out = true;
+  EXPECT_EQ(refusal(scene(), held_out), "criterion_inputs.contradiction_held_out");
   (void)learn_sensor_model(scene(), SensorModel{}, o, cp, false);
   // A checkpoint from before the inputs were recorded still resumes.
   write_learn_checkpoint(cp, o.parameters, read_learn_checkpoint(cp, o.parameters));

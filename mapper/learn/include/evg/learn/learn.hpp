@@ -48,6 +48,10 @@ struct LearnOptions {
   /// [grey^2] per unit fraction of the learning rays' best matches that land in a cell the map
   /// calls empty: the views' own surfaces carved away by other rays (docs/learning.md); 0: off.
   double contradiction_penalty = 0.0;
+  /// Count the contradiction held out: the learning stops in two alternating halves, each
+  /// half's matches against the map of the other half's views, so that no match is protected
+  /// by its own ray's occupied evidence (docs/learning.md). Costs two half-size maps.
+  bool contradiction_held_out = false;
   int pixel_stride = 2;     ///< colour from every n-th pixel (speed)
   bool prior_probe = true;  ///< map with the Prior Probe (learns its scale)
   void validate() const;    ///< throws evg::InputError naming the field
@@ -57,7 +61,10 @@ struct LearnOptions {
 struct LearnData {
   GridSpec spec;
   Rig rig;
-  std::vector<ViewRanges> ranges;     ///< stereo of the learning views (model-independent)
+  std::vector<ViewRanges> ranges;  ///< stereo of the learning views (model-independent)
+  /// The stop of each ranged view (same order), for the held-out contradiction's halves;
+  /// empty: every view its own stop.
+  std::vector<int> ranges_stops;
   std::vector<ColourSource> sources;  ///< plain images: learning views, overheads, training camera
 };
 
@@ -74,7 +81,8 @@ struct Criterion {
   double predicted_fraction = 0;
   double prediction_cost = 0;  ///< the term weighed: ImagePrediction::mean_cost_grey2
   /// Of the learning rays' best matches inside the grid (stereo_hits), the fraction whose cell
-  /// the map calls empty. Computed always, weighed by contradiction_penalty.
+  /// the map calls empty (with contradiction_held_out: the map of the other half's views).
+  /// Computed always, weighed by contradiction_penalty.
   double contradicted_fraction = 0;
   double seconds = 0;         ///< wall time of the evaluation [s]
   double map_seconds = 0;     ///< of which mapping (evidence) [s]
