@@ -30,7 +30,7 @@ struct LearnArgs {
   int max_evals = 80, stride = 2;
   double unknown_penalty = 200.0, miss_penalty = 200.0, prediction_weight = 0.0;
   double contradiction_penalty = 0.0;
-  bool contradiction_held_out = false;
+  bool contradiction_held_out = false, contradiction_above_start = false;
   bool resume = false, no_overhead = false, no_training_camera = false, no_prior_probe = false;
 };
 
@@ -98,6 +98,7 @@ mapper::LearnOptions learn_options(const LearnArgs& a) {
   o.prediction_weight = a.prediction_weight;
   o.contradiction_penalty = a.contradiction_penalty;
   o.contradiction_held_out = a.contradiction_held_out;
+  o.contradiction_above_start = a.contradiction_above_start;
   o.prior_probe = !a.no_prior_probe;
   o.validate();
   return o;
@@ -219,6 +220,8 @@ void setup(CLI::App& sub) {
                  "grey^2 per fraction of the rays' best matches in cells called empty (0: off)");
   sub.add_flag("--contradiction-held-out", a->contradiction_held_out,
                "count each half of the learning stops' matches against the other half's map");
+  sub.add_flag("--contradiction-above-start", a->contradiction_above_start,
+               "price only contradicting more than the start model does");
   sub.add_flag("--no-overhead", a->no_overhead, "leave the overhead views out");
   sub.add_flag("--no-training-camera", a->no_training_camera,
                "leave the training camera's views out (docs/dataset.md)");

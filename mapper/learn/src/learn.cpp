@@ -142,6 +142,8 @@ void LearnOptions::validate() const {
     throw InputError("", 0, "prediction_weight", "must be in [0, 100]");
   if (!(contradiction_penalty >= 0))
     throw InputError("", 0, "contradiction_penalty", "must be >= 0");
+  if (!(contradiction_reference >= 0 && contradiction_reference <= 1))
+    throw InputError("", 0, "contradiction_reference", "must be in [0, 1]");
 }
 
 Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
@@ -194,7 +196,8 @@ Criterion evaluate_criterion(const LearnData& data, const SensorModel& model,
   c.score = 0.5 * (c.upper_variance + c.lower_variance) +
             options.unknown_penalty * c.unknown_fraction + options.miss_penalty * c.miss_fraction +
             options.prediction_weight * c.prediction_cost +
-            options.contradiction_penalty * c.contradicted_fraction;
+            options.contradiction_penalty *
+                std::max(0.0, c.contradicted_fraction - options.contradiction_reference);
   using Seconds = std::chrono::duration<double>;
   c.seconds = Seconds(std::chrono::steady_clock::now() - start).count();
   c.map_seconds = Seconds(mapped - start).count();

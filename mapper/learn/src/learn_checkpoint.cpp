@@ -78,6 +78,9 @@ std::string criterion_inputs(const LearnData& data, const LearnOptions& options)
   // Recorded only when on, so that checkpoints from before the term still resume.
   if (options.contradiction_penalty > 0) j["contradiction_penalty"] = options.contradiction_penalty;
   if (options.contradiction_held_out) j["contradiction_held_out"] = true;
+  if (options.contradiction_above_start) j["contradiction_above_start"] = true;
+  if (options.contradiction_reference > 0)
+    j["contradiction_reference"] = options.contradiction_reference;
   return j.dump();
 }
 

@@ -50,7 +50,7 @@ const char* describe(nlopt::result r) {
 struct Loop {
   const LearnData& data;
   const SensorModel& start;
-  const LearnOptions& options;
+  LearnOptions options;  // a copy: contradiction_above_start sets its reference
   const std::string& checkpoint;
   const LearnObserver& observer;
   std::string inputs;  // criterion_inputs(): what the checkpoint must have been made with
@@ -87,9 +87,17 @@ struct Loop {
     } else {
       replaying = false;  // the optimiser left the recorded path: evaluate from here on
       e.values = values;
-      e.criterion =
-          evaluate_criterion(data, with_values(start, options.parameters, values), options);
+      const SensorModel model = with_values(start, options.parameters, values);
+      if (result.history.empty() && options.contradiction_above_start) {
+        LearnOptions unpriced = options;  // the start sets the reference: its own term is 0
+        unpriced.contradiction_penalty = 0;
+        e.criterion = evaluate_criterion(data, model, unpriced);
+      } else {
+        e.criterion = evaluate_criterion(data, model, options);
+      }
     }
+    if (result.history.empty() && options.contradiction_above_start)
+      options.contradiction_reference = e.criterion.contradicted_fraction;
     result.history.push_back(e);
     if (resumed) ++result.resumed;
     if (result.history.size() == 1 || e.criterion.score < result.best_evaluation.criterion.score)

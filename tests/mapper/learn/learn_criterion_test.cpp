@@ -219,6 +219,39 @@ TEST(LearnCriterion, HeldOutContradictionGivesNoMatchItsOwnSupport) {
   EXPECT_THROW((void)evaluate_criterion(phantom, SensorModel{}, held), ShapeError);
 }
 
+// Above the start: the start model's own fraction is the reference, so the start pays nothing
+// and every later model pays the price on its excess alone, none for carving less.
+TEST(LearnCriterion, AboveStartPricesOnlyTheExcessOverTheStartModel) {
+  LearnData phantom = scene();
+  for (RangedFeature& f : phantom.ranges.back().features)
+    for (float& r : f.ranges) r *= 0.7f;
+  phantom.ranges_stops = {4, 4, 9};
+  LearnOptions unpriced = quick_options();
+  unpriced.contradiction_held_out = true;
+  unpriced.max_evals = 5;
+  LearnOptions o = unpriced;
+  o.contradiction_penalty = 1000.0;
+  o.contradiction_above_start = true;
+  const LearnResult r = learn_sensor_model(phantom, SensorModel{}, o, "", false);
+  ASSERT_EQ(r.history.size(), 5u);
+  const double reference = r.history[0].criterion.contradicted_fraction;
+  EXPECT_GT(reference, 0.1);  // the phantom, held out
+  bool some_paid = false, some_below = false;
+  for (const LearnEvaluation& e : r.history) {
+    SensorModel m;
+    for (std::size_t i = 0; i < o.parameters.size(); ++i)
+      m.*sensor_parameter_member(o.parameters[i].name) = e.values[i];
+    const Criterion plain = evaluate_criterion(phantom, m, unpriced);
+    const double excess = std::max(0.0, plain.contradicted_fraction - reference);
+    EXPECT_NEAR(e.criterion.score, plain.score + 1000.0 * excess, 1e-6);
+    some_paid |= excess > 0;
+    some_below |= plain.contradicted_fraction < reference;
+  }
+  EXPECT_TRUE(some_paid || some_below);  // the optimiser moved the fraction off the start's
+  o.contradiction_reference = 1.5;
+  EXPECT_THROW(o.validate(), InputError);
+}
+
 TEST(LearnOptions, RejectBadValuesByName) {
   LearnOptions o;
   o.algorithm = "newton";

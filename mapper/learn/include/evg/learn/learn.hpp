@@ -52,6 +52,12 @@ struct LearnOptions {
   /// half's matches against the map of the other half's views, so that no match is protected
   /// by its own ray's occupied evidence (docs/learning.md). Costs two half-size maps.
   bool contradiction_held_out = false;
+  /// The score gains contradiction_penalty * max(0, fraction - contradiction_reference): with a
+  /// reference, only contradicting more than it costs.
+  double contradiction_reference = 0.0;
+  /// learn_sensor_model() takes the start model's fraction as the reference: a model may carve
+  /// no more of the views' matches than the one learning began from (docs/learning.md).
+  bool contradiction_above_start = false;
   int pixel_stride = 2;     ///< colour from every n-th pixel (speed)
   bool prior_probe = true;  ///< map with the Prior Probe (learns its scale)
   void validate() const;    ///< throws evg::InputError naming the field
