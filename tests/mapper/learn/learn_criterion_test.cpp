@@ -345,6 +345,9 @@ TEST(LearnCheckpoint, RefusesAResumeWithOtherImagesOrCriterionOptions) {
   LearnOptions held_out = priced;  // the held-out count, recorded only when on
   held_out.contradiction_held_out = true;
   EXPECT_EQ(refusal(scene(), held_out), "criterion_inputs.contradiction_held_out");
+  LearnOptions above = priced;  // so is the reference taken from the start
+  above.contradiction_above_start = true;
+  EXPECT_EQ(refusal(scene(), above), "criterion_inputs.contradiction_above_start");
   (void)learn_sensor_model(scene(), SensorModel{}, o, cp, false);
   // A checkpoint from before the inputs were recorded still resumes.
   write_learn_checkpoint(cp, o.parameters, read_learn_checkpoint(cp, o.parameters));
