@@ -168,8 +168,10 @@ void run_learn(const LearnArgs& a) {
   mapper::ColourSourceSelection sel;
   sel.include_overhead = !a.no_overhead;
   sel.include_training = !a.no_training_camera;
-  for (std::size_t v : views) sel.view_ids.push_back(ds.views[v].id);
-  for (std::size_t v : views) data.ranges_stops.push_back(ds.views[v].stop);
+  for (std::size_t v : views) {
+    sel.view_ids.push_back(ds.views[v].id);
+    data.ranges_stops.push_back(ds.views[v].stop);
+  }
   data.sources = mapper::load_colour_sources(ds, sel, progress_printer());
   std::fprintf(stderr, "learning %zu parameters on %zu views (%zu images), %d evaluations\n",
                options.parameters.size(), views.size(), data.sources.size(), options.max_evals);
