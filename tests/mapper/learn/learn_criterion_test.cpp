@@ -113,6 +113,21 @@ const LearnData& scene() {
   return data;
 }
 
+/// The scene with its last view's matches all 30% short: a phantom in front of the wall.
+LearnData with_short_view() {
+  LearnData d = scene();
+  for (RangedFeature& f : d.ranges.back().features)
+    for (float& r : f.ranges) r *= 0.7f;
+  return d;
+}
+
+/// The last view's share of all the views' features.
+double last_view_share(const LearnData& d) {
+  std::size_t all = 0;
+  for (const ViewRanges& v : d.ranges) all += v.features.size();
+  return double(d.ranges.back().features.size()) / double(all);
+}
+
 LearnOptions quick_options() {
   LearnOptions o;
   o.parameters = learned_parameters_by_name({"occupied_weight", "empty_weight"});
@@ -171,14 +186,9 @@ TEST(LearnCriterion, MatchesInCellsCalledEmptyAreContradicted) {
   carving.empty_weight = 2.0;
   const Criterion clean = evaluate_criterion(scene(), carving, o);
   EXPECT_GT(clean.contradicted_fraction, 0.02);
-  LearnData phantom = scene();
-  for (RangedFeature& f : phantom.ranges.back().features)
-    for (float& r : f.ranges) r *= 0.7f;
+  LearnData phantom = with_short_view();
   const Criterion short_view = evaluate_criterion(phantom, carving, o);
-  const double short_share =
-      double(phantom.ranges.back().features.size()) /
-      double(phantom.ranges[0].features.size() + phantom.ranges[1].features.size() +
-             phantom.ranges[2].features.size());
+  const double short_share = last_view_share(phantom);
   EXPECT_GT(short_view.contradicted_fraction, clean.contradicted_fraction + 0.4 * short_share);
   EXPECT_LE(short_view.contradicted_fraction, short_share + 1e-9);
   // Off by default; weighed into the score when on.
@@ -196,13 +206,8 @@ TEST(LearnCriterion, HeldOutContradictionGivesNoMatchItsOwnSupport) {
   LearnOptions own = quick_options(), held = own;
   held.contradiction_held_out = true;
   EXPECT_EQ(evaluate_criterion(scene(), SensorModel{}, held).contradicted_fraction, 0.0);
-  LearnData phantom = scene();
-  for (RangedFeature& f : phantom.ranges.back().features)
-    for (float& r : f.ranges) r *= 0.7f;
-  const double short_share =
-      double(phantom.ranges.back().features.size()) /
-      double(phantom.ranges[0].features.size() + phantom.ranges[1].features.size() +
-             phantom.ranges[2].features.size());
+  LearnData phantom = with_short_view();
+  const double short_share = last_view_share(phantom);
   const double kept = evaluate_criterion(phantom, SensorModel{}, own).contradicted_fraction;
   // Halves by stop: the first two views at one stop, the short one alone at the other, so its
   // matches meet the map of both true views, whose rays carve where the phantom lies.
@@ -222,9 +227,7 @@ TEST(LearnCriterion, HeldOutContradictionGivesNoMatchItsOwnSupport) {
 // Above the start: the start model's own fraction is the reference, so the start pays nothing
 // and every later model pays the price on its excess alone, none for carving less.
 TEST(LearnCriterion, AboveStartPricesOnlyTheExcessOverTheStartModel) {
-  LearnData phantom = scene();
-  for (RangedFeature& f : phantom.ranges.back().features)
-    for (float& r : f.ranges) r *= 0.7f;
+  LearnData phantom = with_short_view();
   phantom.ranges_stops = {4, 4, 9};
   LearnOptions unpriced = quick_options();
   unpriced.contradiction_held_out = true;
