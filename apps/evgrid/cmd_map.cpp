@@ -30,11 +30,13 @@ namespace {
 struct MapArgs {
   std::string dataset_dir, out, model_path, views, save_model, ranges, calibration, poses_out;
   bool register_stops = false;
+  int refine_sweeps = 0;  ///< with --register: leave-one-out sweeps after the stop-by-stop pass
   std::string residual;
   std::string samples_from = "evidence";
-  std::string odometry_noise;     ///< with --register: the stated odometry noise spec
-  io::PoseNoise odometry_stated;  ///< odometry_noise parsed (run_map, before any work)
-  double registration_sigma = mapper::RegisterParams{}.registration_sigma_m;
+  std::string odometry_noise;             ///< with --register: the stated odometry noise spec
+  io::PoseNoise odometry_stated;          ///< odometry_noise parsed (run_map, before any work)
+  double registration_sigma = 0;          ///< with registration_sigma_given: --registration-sigma
+  bool registration_sigma_given = false;  ///< else chosen_registration_sigma(residual)
   float normalise = mapper::RegisterParams{}.normalised_log_odds;
   std::string prior_probe = "off";
   std::string consistency = "on";
@@ -110,6 +112,7 @@ void write_poses(const std::string& path, const io::Dataset& dataset,
                           {"views", s.view_ids},
                           {"correction", pose_json(s.correction)},
                           {"first_guess", pose_json(s.first_guess)},
+                          {"sequential_correction", pose_json(s.sequential_correction)},
                           {"registered", s.registered},
                           {"converged", s.converged},
                           {"weak_directions", s.weak},
@@ -135,7 +138,9 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
   mapper::RegisterParams params;
   params.normalised_log_odds = a.normalise;
   params.residual = parse_residual(a.residual, parse_samples_from(a.samples_from));
-  params.registration_sigma_m = a.registration_sigma;
+  params.registration_sigma_m = a.registration_sigma_given
+                                    ? a.registration_sigma
+                                    : mapper::chosen_registration_sigma(params.residual);
   params.validate("--normalise");
   mapper::OdometryPrior odometry;
   if (!a.odometry_noise.empty()) {
@@ -173,7 +178,8 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
   const mapper::RegisteredMap m = mapper::build_registered_map(
       dataset.grid, dataset.rig, ranged, stop_of_view, model, options, params, progress, odometry,
       parse_samples_from(a.samples_from) ? mapper::SamplesFrom::kHits
-                                         : mapper::SamplesFrom::kEvidence);
+                                         : mapper::SamplesFrom::kEvidence,
+      a.refine_sweeps);
   io::write_grid(a.out, m.grid);
   write_poses(a.poses_out, dataset, views, m);
   print_summary(m.grid, m.stats);
@@ -201,7 +207,14 @@ void run_map(const MapArgs& a) {
   parse_samples_from(a.samples_from);  // a bad value fails before anything is read
   if (a.samples_from != "evidence" && !a.register_stops)
     throw InputError("", 0, "--samples-from", "needs --register");
-  if (!(a.registration_sigma > 0 && a.registration_sigma < 10))
+  if (a.refine_sweeps != 0 && !a.register_stops)
+    throw InputError("", 0, "--refine-sweeps", "needs --register");
+  if (a.refine_sweeps < 0 || a.refine_sweeps > 100)
+    throw InputError("", 0, "--refine-sweeps",
+                     "must be 0 to 100, got " + std::to_string(a.refine_sweeps));
+  if (a.refine_sweeps != 0 && a.samples_from != "hits")
+    throw InputError("", 0, "--refine-sweeps", "needs --samples-from hits");
+  if (a.registration_sigma_given && !(a.registration_sigma > 0 && a.registration_sigma < 10))
     throw InputError("", 0, "--registration-sigma",
                      "must be in (0, 10) m, got " + std::to_string(a.registration_sigma));
   MapArgs args = a;
@@ -314,15 +327,23 @@ const RegisterCommand kMap{
                       "with --register: the odometry's stated noise, in --pose-noise's syntax "
                       "(e.g. drift=2cm,1deg); each registration is pulled toward the reported "
                       "motion by it (default: no such pull)");
-       sub.add_option("--registration-sigma", a->registration_sigma,
-                      "with --odometry-noise: how far one registration is trusted along the "
-                      "direction it fixes best [m]")
-           ->default_val(a->registration_sigma);
+       CLI::Option* sigma = sub.add_option(
+           "--registration-sigma", a->registration_sigma,
+           "with --odometry-noise: how far one registration is trusted along the direction it "
+           "fixes best [m] (default: 0.008, with --residual plane 0.004)");
+       sub.add_option("--refine-sweeps", a->refine_sweeps,
+                      "with --register --samples-from hits: after the stop-by-stop pass, register "
+                      "each stop again against all the other stops' hits, this many times over "
+                      "(docs/registration.md, \"Leave-one-out sweeps\")")
+           ->default_val(0);
        add_normalise_option(sub, a->normalise);
        add_residual_option(sub, a->residual);
        add_samples_from_option(sub, a->samples_from);
        add_rubber_sheet_options(sub, a->sheet);
-       sub.callback([a] { run_map(*a); });
+       sub.callback([a, sigma] {
+         a->registration_sigma_given = sigma->count() > 0;
+         run_map(*a);
+       });
      }}};
 
 }  // namespace

@@ -225,6 +225,10 @@ void RegisterParams::validate(const std::string& where) const {
     bad("normalised_log_odds", "must be 0 (off) or in (0, 50) log-odds");
 }
 
+double chosen_registration_sigma(Residual residual) {
+  return residual == Residual::kPointToPlane ? 0.004 : RegisterParams{}.registration_sigma_m;
+}
+
 const char* direction_name(int k) {
   static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
   return names[std::clamp(k, 0, 5)];

@@ -61,7 +61,8 @@ std::vector<float> hypotheses() {  // one pixel of disparity apart (f 554 px, b 
 
 // One view from `eye` looking along `yaw`: rays over +-50 degrees of yaw and -45..+25 degrees
 // of pitch, each with a match curve that dips at the true range; then moved by `reported`.
-ViewRanges view(const Vec3& eye, double yaw, unsigned seed, const Pose& reported) {
+ViewRanges view(const Vec3& eye, double yaw, unsigned seed, const Pose& reported,
+                const std::vector<Box>& world = room()) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> du(-50 * kDeg, 50 * kDeg), dv(-45 * kDeg, 25 * kDeg),
       chance(100.0, 400.0);
@@ -71,7 +72,7 @@ ViewRanges view(const Vec3& eye, double yaw, unsigned seed, const Pose& reported
   for (int n = 0; n < 6000; ++n) {
     const double a = yaw + du(rng), e = dv(rng);
     const Vec3 d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
-    const double range = hit(room(), eye, d);
+    const double range = hit(world, eye, d);
     RangedFeature f;
     f.camera = n % 3;
     f.origin_world = reported * eye;
@@ -105,13 +106,13 @@ struct Traverse {
   std::vector<Vec3> eyes;
 };
 
-// Four stops of three headings each; stop 2's reported poses are off by `off`.
-Traverse run(const Pose& off) {
+// Four stops of three headings each; stop `off_stop`'s reported poses are off by `off`.
+Traverse run(const Pose& off, int off_stop = 2) {
   const Vec3 eyes[4] = {{0.5, 1.3, 0.45}, {1.3, 0.8, 0.45}, {1.5, 1.6, 0.45}, {0.9, 1.9, 0.45}};
   Traverse out;
   for (int s = 0; s < 4; ++s)
     for (int h = 0; h < 3; ++h) {
-      const Pose reported_from_true = s == 2 ? Pose(off.inverse()) : Pose::Identity();
+      const Pose reported_from_true = s == off_stop ? Pose(off.inverse()) : Pose::Identity();
       out.views.push_back(view(eyes[s], 2 * M_PI * h / 3 + 0.3 * s, unsigned(100 + 10 * s + h),
                                reported_from_true));
       out.stops.push_back(s);
@@ -188,6 +189,80 @@ TEST(RegisteredMap, OnTheStereoHitsTheStopsEndNearerThanOnTheEvidence) {
     EXPECT_LT(worst[1][s], 0.7 * worst[0][s]) << "stop " << s << ", evidence " << worst[0][s];
     EXPECT_LT(worst[1][s], 0.010) << "stop " << s;
   }
+}
+
+// Every stop reported exactly, but stop 2 given a wrong correction (as a registration against
+// too little of the map might leave it): one sweep registers it against the other three stops'
+// hits, not its own, and brings it back; the stops that were right stay near.
+TEST(RegisteredMap, ASweepBringsBackAStopLeftOffByItsFirstRegistration) {
+  const Traverse r = run(Pose::Identity());
+  const Vec3 eye2 = r.eyes[2];
+  const Pose wrong = error_move(eye2, Vec3(0.03, -0.025, 0.01), Vec3(0.3, -0.2, 1.0), 2 * kDeg);
+  OdometryPrior odometry;
+  odometry.sigma << 0.02, 0.02, 1e-3, 1e-3, 1e-3, 1 * kDeg;
+  for (std::size_t v = 0; v < r.views.size(); ++v)
+    odometry.rig_position.push_back(r.eyes[std::size_t(r.stops[v])]);
+  const double before = worst_within(wrong, Pose::Identity(), eye2, 1.0);
+  EXPECT_GT(before, 0.05);
+  for (int k = 0; k < 2; ++k) {
+    std::vector<StopRegistration> stops(4);
+    stops[2].correction = wrong;
+    RegisterParams params;
+    params.residual = Residual::kPointToPlane;
+    refine_stops(room_grid(), r.views, r.stops, SensorModel(), params, k == 0 ? 2 : 6, stops, {},
+                 k == 0 ? OdometryPrior{} : odometry);
+    EXPECT_TRUE(stops[0].correction.isApprox(Pose::Identity())) << "stop 0 fixes the frame";
+    EXPECT_TRUE(stops[2].registered);
+    const double after = worst_within(stops[2].correction, Pose::Identity(), eye2, 1.0);
+    // Measured: 8.7 mm alone (2 sweeps), 8.6 mm with the prior (6 sweeps: through the prior,
+    // stop 2's error reaches its neighbours first and leaves them over the later sweeps), from
+    // 87 mm; worst case within 1 m. The hits' own floor here is about 5-10 mm.
+    EXPECT_LT(after, 0.012) << (k ? "with" : "without") << " the prior";
+    for (int s : {1, 3})
+      EXPECT_LT(worst_within(stops[std::size_t(s)].correction, Pose::Identity(),
+                             r.eyes[std::size_t(s)], 1.0),
+                0.012)
+          << s;
+  }
+}
+
+// With nothing in the samples to move it the other way, a swept stop lands where its two
+// neighbours' corrections put it: their mean, each carried to its rig (same_error_at).
+TEST(RegisteredMap, ASweptStopIsPulledToItsNeighboursMean) {
+  const Traverse r = run(Pose::Identity());
+  OdometryPrior odometry;
+  odometry.sigma << 0.002, 0.002, 1e-4, 1e-4, 1e-4, 0.05 * kDeg;  // far tighter than the hits
+  for (std::size_t v = 0; v < r.views.size(); ++v)
+    odometry.rig_position.push_back(r.eyes[std::size_t(r.stops[v])]);
+  std::vector<StopRegistration> stops(4);
+  // Stops 1 and 3 both shifted 4 cm along x: stop 2's neighbours agree it is shifted so too.
+  const Pose shift(Eigen::Translation3d(0.04, 0, 0));
+  stops[1].correction = shift;
+  stops[3].correction = shift;
+  RegisterParams params;
+  params.residual = Residual::kPointToPlane;
+  params.registration_sigma_m = 0.05;  // the samples trusted little
+  refine_stops(room_grid(), r.views, r.stops, SensorModel(), params, 1, stops, {}, odometry);
+  // Swept forward: stop 1, between stop 0 and stop 2 (neither shifted), moves back (measured
+  // 0.0 mm); stop 2 then lands between stop 1 and stop 3 (measured 20.0 mm).
+  const double x1 = stops[1].correction.translation().x();
+  const double x2 = stops[2].correction.translation().x();
+  EXPECT_NEAR(x1, 0.0, 0.01);
+  EXPECT_NEAR(x2, 0.5 * (x1 + 0.04), 0.004);
+}
+
+TEST(RegisteredMap, SweepsOnTheEvidenceOrOutOfRangeAreRefused) {
+  const Traverse r = run(Pose::Identity());
+  std::vector<StopRegistration> three(3);
+  EXPECT_THROW(refine_stops(room_grid(), r.views, r.stops, SensorModel(), {}, 1, three),
+               InputError);
+  for (const auto& [from, sweeps] :
+       {std::pair{SamplesFrom::kEvidence, 1}, std::pair{SamplesFrom::kHits, -1},
+        std::pair{SamplesFrom::kHits, 101}})
+    EXPECT_THROW((void)build_registered_map(room_grid(), make_equilateral_rig({}), r.views, r.stops,
+                                            SensorModel(), MapOptions(), {}, {}, {}, from, sweeps),
+                 InputError)
+        << sweeps;
 }
 
 TEST(RegisteredMap, RelativeStopSigmaFollowsTheStatedModel) {

@@ -24,7 +24,9 @@ struct StopRegistration {
   /// correction * reported T_world_rig. The first stop's is the identity (it fixes the frame).
   Pose correction = Pose::Identity();
   Pose first_guess = Pose::Identity();  ///< the correction registration started from
-  bool registered = false;              ///< false: the first stop, or too few samples
+  /// The correction of the stop-by-stop pass, before any leave-one-out sweep.
+  Pose sequential_correction = Pose::Identity();
+  bool registered = false;  ///< false: the first stop, or too few samples
   bool converged = false;
   std::vector<std::string> weak;  ///< directions the stop's evidence did not fix
   int iterations = 0;
@@ -82,12 +84,28 @@ struct RegisteredMap {
 /// is pulled toward it by the odometry's stated error (MotionPrior, centred on the stop's first
 /// view's rig). With SamplesFrom::kHits, the stop's stereo hits are registered against the hit
 /// map of the corrected stops before it instead (stereo_hits.hpp). The returned grid maps every
-/// corrected view with `options`, exactly as build_map_from_ranges() would. Throws
-/// evg::InputError for mismatched inputs.
+/// corrected view with `options`, exactly as build_map_from_ranges() would.
+///
+/// `refine_sweeps` (kHits only) then runs refine_stops() on the stop-by-stop corrections.
+/// Throws evg::InputError for mismatched inputs.
 [[nodiscard]] RegisteredMap build_registered_map(
     const GridSpec& spec, const Rig& rig, const std::vector<ViewRanges>& views,
     const std::vector<int>& stop_of_view, const SensorModel& model, const MapOptions& options,
     const RegisterParams& params, const ProgressFn& progress = {},
-    const OdometryPrior& odometry = {}, SamplesFrom samples_from = SamplesFrom::kEvidence);
+    const OdometryPrior& odometry = {}, SamplesFrom samples_from = SamplesFrom::kEvidence,
+    int refine_sweeps = 0);
+
+/// Leave-one-out sweeps (docs/registration.md, "Leave-one-out sweeps"): registers each stop but
+/// the first (it fixes the frame) again, on its stereo hits, against the hits of all the other
+/// stops moved by their `stops[].correction`, and replaces its correction; `sweeps` times over,
+/// forward, then backward. Registered in order, a stop met only the stops before it; here it
+/// meets those after it too. With an `odometry` prior a swept stop starts from, and is pulled
+/// toward, the mean of what its two neighbours' corrections say of it (same_error_at; the
+/// stated sigma / sqrt(2), one neighbour's at the ends). `params` as for build_registered_map.
+/// Throws evg::InputError when the views' stops and `stops` disagree or `sweeps` is not 0-100.
+void refine_stops(const GridSpec& spec, const std::vector<ViewRanges>& views,
+                  const std::vector<int>& stop_of_view, const SensorModel& model,
+                  const RegisterParams& params, int sweeps, std::vector<StopRegistration>& stops,
+                  const ProgressFn& progress = {}, const OdometryPrior& odometry = {});
 
 }  // namespace evg::mapper

@@ -63,7 +63,8 @@ struct RegisterParams {
                                ///< [1/m^2], rotation [1/(m^2)] at the samples' RMS radius
   /// With a MotionPrior: how far one registration is trusted along the direction its samples
   /// fix best; weaker directions in proportion to their information. Chosen on the development
-  /// hallway (seed 1) from 4, 8, 15 and 40 mm (docs/registration.md) [m]
+  /// hallway (seed 1) from 4, 8, 15 and 40 mm (docs/registration.md); point to plane is
+  /// trusted further (chosen_registration_sigma) [m]
   double registration_sigma_m = 0.008;
   double translation_eps = 1e-5;  ///< converged when a step moves less than this [m] ...
   double rotation_eps = 1e-5;     ///< ... and turns less than this [rad]
@@ -81,6 +82,11 @@ struct RegisterParams {
 /// (e.g. the odometry's error since the last registered stop). With it, the registration is the
 /// information-weighted compromise of the samples (trusted to `registration_sigma_m`) and the
 /// first guess, solved in one cost, and `prior_weight` is not used.
+/// The registration sigma chosen for each residual on the drifting development hallway (seed 1;
+/// docs/registration.md): 8 mm for the probability residuals (from 4, 8, 15 and 40 mm), 4 mm
+/// point to plane (from 2, 3, 4, 6 and 8 mm), whose distances have no pull along a surface.
+[[nodiscard]] double chosen_registration_sigma(Residual residual);
+
 struct MotionPrior {
   /// One standard deviation of the first guess's error per direction: x, y, z of `centre` [m],
   /// roll, pitch, yaw [rad] (working frame); all must be positive.
