@@ -111,6 +111,12 @@ std::vector<Vec3> hits_of(const std::vector<ViewRanges>& views, const StopSpan& 
   return hits;
 }
 
+void check_sweeps(int sweeps) {
+  if (sweeps < 0 || sweeps > 100)
+    throw InputError("register", 0, "refine_sweeps",
+                     "must be 0 to 100, got " + std::to_string(sweeps));
+}
+
 // The stops' spans: consecutive views with the same stop number.
 std::vector<StopSpan> stop_spans(const std::vector<int>& stop_of_view) {
   std::vector<StopSpan> spans;
@@ -128,9 +134,7 @@ void refine_stops(const GridSpec& spec, const std::vector<ViewRanges>& views,
                   const std::vector<int>& stop_of_view, const SensorModel& model,
                   const RegisterParams& params, int sweeps, std::vector<StopRegistration>& stops,
                   const ProgressFn& progress, const OdometryPrior& odometry) {
-  if (sweeps < 0 || sweeps > 100)
-    throw InputError("register", 0, "refine_sweeps",
-                     "must be 0 to 100, got " + std::to_string(sweeps));
+  check_sweeps(sweeps);
   if (sweeps == 0) return;
   if (views.size() != stop_of_view.size())
     throw InputError("register", 0, "stops",
@@ -216,9 +220,7 @@ RegisteredMap build_registered_map(const GridSpec& spec, const Rig& rig,
   const bool from_hits = samples_from == SamplesFrom::kHits;
   if (params.residual == Residual::kPointToPlane && !from_hits)
     throw InputError("register", 0, "residual", "point to plane needs the stereo hits");
-  if (refine_sweeps < 0 || refine_sweeps > 100)
-    throw InputError("register", 0, "refine_sweeps",
-                     "must be 0 to 100, got " + std::to_string(refine_sweeps));
+  check_sweeps(refine_sweeps);  // before any work
   if (refine_sweeps > 0 && !from_hits)
     throw InputError("register", 0, "refine_sweeps",
                      "the sweeps register against the other stops' hits: they need the stereo "
@@ -245,10 +247,10 @@ RegisteredMap build_registered_map(const GridSpec& spec, const Rig& rig,
       correction = same_error_at(correction, previous_rig, odometry.rig_position[first]);
     stop.first_guess = correction;
     const auto start = std::chrono::steady_clock::now();
-    PartialSamples samples;
     if (!out.stops.empty()) {
       const std::vector<ViewRanges> mine(views.begin() + std::ptrdiff_t(first),
                                          views.begin() + std::ptrdiff_t(end));
+      PartialSamples samples;
       if (from_hits) {
         samples = prepare_hit_samples(stereo_hits(mine, spec, model), spec, params);
       } else {
