@@ -209,9 +209,10 @@ void run_map(const MapArgs& a) {
     throw InputError("", 0, "--samples-from", "needs --register");
   if (a.refine_sweeps != 0 && !a.register_stops)
     throw InputError("", 0, "--refine-sweeps", "needs --register");
-  if (a.refine_sweeps < 0 || a.refine_sweeps > 100)
+  if (a.refine_sweeps < 0 || a.refine_sweeps > mapper::kMaxRefineSweeps)
     throw InputError("", 0, "--refine-sweeps",
-                     "must be 0 to 100, got " + std::to_string(a.refine_sweeps));
+                     "must be 0 to " + std::to_string(mapper::kMaxRefineSweeps) + ", got " +
+                         std::to_string(a.refine_sweeps));
   if (a.refine_sweeps != 0 && a.samples_from != "hits")
     throw InputError("", 0, "--refine-sweeps", "needs --samples-from hits");
   if (a.registration_sigma_given && !(a.registration_sigma > 0 && a.registration_sigma < 10))

@@ -112,9 +112,10 @@ std::vector<Vec3> hits_of(const std::vector<ViewRanges>& views, const StopSpan& 
 }
 
 void check_sweeps(int sweeps) {
-  if (sweeps < 0 || sweeps > 100)
-    throw InputError("register", 0, "refine_sweeps",
-                     "must be 0 to 100, got " + std::to_string(sweeps));
+  if (sweeps < 0 || sweeps > kMaxRefineSweeps)
+    throw InputError(
+        "register", 0, "refine_sweeps",
+        "must be 0 to " + std::to_string(kMaxRefineSweeps) + ", got " + std::to_string(sweeps));
 }
 
 // The stops' spans: consecutive views with the same stop number.

@@ -83,8 +83,10 @@ struct RegisteredMap {
 /// starts instead from the previous stop's error carried to this stop's rig (same_error_at) and
 /// is pulled toward it by the odometry's stated error (MotionPrior, centred on the stop's first
 /// view's rig). With SamplesFrom::kHits, the stop's stereo hits are registered against the hit
-/// map of the corrected stops before it instead (stereo_hits.hpp). The returned grid maps every
-/// corrected view with `options`, exactly as build_map_from_ranges() would.
+/// map of the corrected stops before it instead (stereo_hits.hpp); with Residual::kPointToPlane,
+/// against those stops' local planes (plane_target.hpp), from the first guess when an odometry
+/// prior is stated and after the hit map otherwise. The returned grid maps every corrected view
+/// with `options`, exactly as build_map_from_ranges() would.
 ///
 /// `refine_sweeps` (kHits only) then runs refine_stops() on the stop-by-stop corrections.
 /// Throws evg::InputError for mismatched inputs.
@@ -95,6 +97,9 @@ struct RegisteredMap {
     const OdometryPrior& odometry = {}, SamplesFrom samples_from = SamplesFrom::kEvidence,
     int refine_sweeps = 0);
 
+/// The most sweeps refine_stops() takes.
+inline constexpr int kMaxRefineSweeps = 100;
+
 /// Leave-one-out sweeps (docs/registration.md, "Leave-one-out sweeps"): registers each stop but
 /// the first (it fixes the frame) again, on its stereo hits, against the hits of all the other
 /// stops moved by their `stops[].correction`, and replaces its correction; `sweeps` times over,
@@ -102,7 +107,8 @@ struct RegisteredMap {
 /// meets those after it too. With an `odometry` prior a swept stop starts from, and is pulled
 /// toward, the mean of what its two neighbours' corrections say of it (same_error_at; the
 /// stated sigma / sqrt(2), one neighbour's at the ends). `params` as for build_registered_map.
-/// Throws evg::InputError when the views' stops and `stops` disagree or `sweeps` is not 0-100.
+/// Throws evg::InputError when the views' stops and `stops` disagree or `sweeps` is not 0 to
+/// kMaxRefineSweeps.
 void refine_stops(const GridSpec& spec, const std::vector<ViewRanges>& views,
                   const std::vector<int>& stop_of_view, const SensorModel& model,
                   const RegisterParams& params, int sweeps, std::vector<StopRegistration>& stops,
