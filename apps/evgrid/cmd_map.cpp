@@ -37,6 +37,7 @@ struct MapArgs {
   io::PoseNoise odometry_stated;          ///< odometry_noise parsed (run_map, before any work)
   double registration_sigma = 0;          ///< with registration_sigma_given: --registration-sigma
   bool registration_sigma_given = false;  ///< else chosen_registration_sigma(residual)
+  std::string rotation_trust = "radius";  ///< with --odometry-noise, point to plane
   float normalise = mapper::RegisterParams{}.normalised_log_odds;
   std::string prior_probe = "off";
   std::string consistency = "on";
@@ -141,6 +142,7 @@ void map_registered(const MapArgs& a, const io::Dataset& dataset,
   params.registration_sigma_m = a.registration_sigma_given
                                     ? a.registration_sigma
                                     : mapper::chosen_registration_sigma(params.residual);
+  params.trust_rotations_at_radius = a.rotation_trust == "radius";
   params.validate("--normalise");
   mapper::OdometryPrior odometry;
   if (!a.odometry_noise.empty()) {
@@ -215,6 +217,11 @@ void run_map(const MapArgs& a) {
                          std::to_string(a.refine_sweeps));
   if (a.refine_sweeps != 0 && a.samples_from != "hits")
     throw InputError("", 0, "--refine-sweeps", "needs --samples-from hits");
+  if (a.rotation_trust != "radius" && a.rotation_trust != "information")
+    throw InputError("", 0, "--rotation-trust",
+                     "must be radius or information, got '" + a.rotation_trust + "'");
+  if (a.rotation_trust != "radius" && a.odometry_noise.empty())
+    throw InputError("", 0, "--rotation-trust", "needs --odometry-noise");
   if (a.registration_sigma_given && !(a.registration_sigma > 0 && a.registration_sigma < 10))
     throw InputError("", 0, "--registration-sigma",
                      "must be in (0, 10) m, got " + std::to_string(a.registration_sigma));
@@ -332,6 +339,11 @@ const RegisterCommand kMap{
            "--registration-sigma", a->registration_sigma,
            "with --odometry-noise: how far one registration is trusted along the direction it "
            "fixes best [m] (default: 0.008, with --residual plane 0.004)");
+       sub.add_option("--rotation-trust", a->rotation_trust,
+                      "with --odometry-noise and --residual plane: radius (the best-fixed "
+                      "rotation trusted to --registration-sigma at the samples' RMS radius) or "
+                      "information (rotations trusted in proportion to their information)")
+           ->capture_default_str();
        sub.add_option("--refine-sweeps", a->refine_sweeps,
                       "with --register --samples-from hits: after the stop-by-stop pass, register "
                       "each stop again against all the other stops' hits, this many times over "

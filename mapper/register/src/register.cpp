@@ -204,6 +204,22 @@ double data_scale(const Linearization& lin, const RegisterParams& params) {
   return 1.0 / (params.registration_sigma_m * params.registration_sigma_m * top);
 }
 
+// With a MotionPrior: the prior to weigh the samples' cost (times `alpha`, data_scale) against,
+// so that their best-fixed rotation is trusted to registration_sigma at `radius` as their
+// best-fixed translation is to registration_sigma. The cost alpha * samples + prior_t +
+// kappa * prior_r is the same problem as the samples' rotations trusted 1 / kappa times more.
+PriorTerm rotations_trusted_at_radius(const PriorTerm& prior, const Linearization& lin,
+                                      double alpha, double radius, const RegisterParams& params) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(full(lin.H).bottomRightCorner<3, 3>());
+  const double top = es.eigenvalues()[2];
+  if (!(alpha > 0 && top > 0)) return prior;
+  const double sigma_rad = params.registration_sigma_m / radius;
+  const double alpha_rotation = 1.0 / (sigma_rad * sigma_rad * top);
+  PriorTerm out = prior;
+  out.stiffness.tail<3>() *= alpha / alpha_rotation;
+  return out;
+}
+
 }  // namespace
 
 void RegisterParams::validate(const std::string& where) const {
@@ -404,7 +420,10 @@ RegisterResult solve_planes(const PlaneTarget& planes, const PartialSamples& sam
       const double alpha = prior ? data_scale(lin, params) : 1.0;
       Mat6 H = alpha * full(lin.H);
       Vec6 g = alpha * lin.g;
-      prior_term.add(T, H, g);
+      if (prior && params.trust_rotations_at_radius)
+        rotations_trusted_at_radius(prior_term, lin, alpha, radius, params).add(T, H, g);
+      else
+        prior_term.add(T, H, g);
       const double top = std::max(H.diagonal().maxCoeff(), 1e-12);
       for (int k = 0; k < 6; ++k) H(k, k) += 1e-9 * top;
       const Vec6 d = -H.ldlt().solve(g);

@@ -2,7 +2,9 @@
 // registration, and a corridor whose axis the planes report weak.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <random>
 
 #include "evg/map/stereo_hits.hpp"
 #include "evg/register/plane_target.hpp"
@@ -96,6 +98,74 @@ TEST(PlaneRegistration, ACorridorOfTwoWallsAndAFloorReportsItsAxisWeak) {
       register_samples(planes, prepare_point_samples(partial, s, params), Pose::Identity(), params);
   ASSERT_EQ(r.weak.size(), 1u);
   EXPECT_EQ(r.weak[0].name, "x");
+}
+
+// The yaw share the prior keeps when only yaw is free: prior / (prior + samples), the samples'
+// yaw information scaled by alpha as the trust has it.
+double kept_yaw_share(const RegisterResult& r, double sigma_yaw, double radius,
+                      const RegisterParams& params) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> t(r.information.topLeftCorner<3, 3>());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> w(r.information.bottomRightCorner<3, 3>());
+  const double sigma = params.registration_sigma_m;
+  const double alpha = params.trust_rotations_at_radius
+                           ? radius * radius / (sigma * sigma * w.eigenvalues()[2])
+                           : 1 / (sigma * sigma * t.eigenvalues()[2]);
+  const double data = alpha * r.information(5, 5), prior = 1 / (sigma_yaw * sigma_yaw);
+  return prior / (prior + data);
+}
+
+TEST(PlaneRegistration, WithAPriorTheBestFixedRotationIsTrustedAtTheSamplesRadius) {
+  // Exact hits, the first guess turned 1 degree in yaw about the samples' centroid, a prior that
+  // pins every other direction. The result keeps the prior's share of the turn: with the
+  // samples' best-fixed rotation trusted to registration_sigma at their RMS radius, and, the
+  // other way, with rotations trusted by their information beside the floor's z.
+  const Pose move = test::corner_room_move();
+  RegisterParams params;
+  params.residual = Residual::kPointToPlane;
+  params.registration_sigma_m = 0.004;
+  // The corner room and a dense patch of floor about its middle (as a stop sees the floor near
+  // its rig): the floor's z is fixed far better than any rotation at the samples' radius.
+  auto with_patch = [&](std::vector<Vec3> pts, const Pose& T, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-0.15, 0.15);
+    for (int k = 0; k < 60000; ++k) pts.push_back(T * Vec3(1.28 + u(rng), 1.28 + u(rng), 0.0));
+    return pts;
+  };
+  const std::vector<Vec3> partial =
+      with_patch(test::surface_points(test::corner_room(), room(), Pose::Identity(), 0, 1, 3000),
+                 Pose::Identity(), 3);
+  const PlaneTarget planes(
+      with_patch(test::surface_points(test::corner_room(), room(), move, 0, 2, 12000), move, 4),
+      room(), 3);
+  params.samples = partial.size();
+  const PartialSamples samples = prepare_point_samples(partial, room(), params);
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& p : samples.points) c += p;
+  c /= double(samples.points.size());
+  double radius_sq = 0;
+  for (const Vec3& p : samples.points) radius_sq += (p - c).squaredNorm();
+  const double radius = std::sqrt(radius_sq / double(samples.points.size()));
+  const double turn = 1 * kDeg, sigma_yaw = 0.75 * kDeg;
+  const Pose yaw =
+      Eigen::Translation3d(c) * Eigen::AngleAxisd(turn, Vec3::UnitZ()) * Eigen::Translation3d(-c);
+  MotionPrior prior;
+  prior.centre = c;
+  prior.sigma << 1e-5, 1e-5, 1e-5, 1e-5, 1e-5, sigma_yaw;
+  double kept[2] = {0, 0}, expected[2] = {0, 0};
+  for (int at_radius : {0, 1}) {
+    params.trust_rotations_at_radius = at_radius == 1;
+    const RegisterResult r = register_samples(planes, samples, move * yaw, params, &prior);
+    const Eigen::AngleAxisd left(r.T_working_partial.linear() * move.linear().transpose());
+    kept[at_radius] = left.angle() * (left.axis().z() < 0 ? -1 : 1) / turn;
+    expected[at_radius] = kept_yaw_share(r, sigma_yaw, radius, params);
+    // Measured: 0.347 of the turn kept against 0.320 expected by information, 0.145 against 0.132
+    // at the radius (the expectation is read from the information at the solution).
+    EXPECT_NEAR(kept[at_radius] / expected[at_radius], 1.0, 0.15)
+        << "kept " << kept[at_radius] << ", expected " << expected[at_radius] << ", at radius "
+        << at_radius;
+  }
+  EXPECT_LT(kept[1], 0.7 * kept[0])
+      << "kept " << kept[0] << " by information, " << kept[1] << " at the radius";
 }
 
 }  // namespace
