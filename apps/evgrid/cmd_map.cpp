@@ -340,7 +340,7 @@ const RegisterCommand kMap{
            "with --odometry-noise: how far one registration is trusted along the direction it "
            "fixes best [m] (default: 0.008, with --residual plane 0.004)");
        sub.add_option("--rotation-trust", a->rotation_trust,
-                      "with --odometry-noise and --residual plane: radius (the best-fixed "
+                      "with --odometry-noise: radius (the best-fixed "
                       "rotation trusted to --registration-sigma at the samples' RMS radius) or "
                       "information (rotations trusted in proportion to their information)")
            ->capture_default_str();

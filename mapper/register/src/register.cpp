@@ -284,12 +284,16 @@ RegisterResult register_samples(const RegistrationTarget& target, const PartialS
     Vec3 centre = T * pivot;
     lin = linearize(target, level, samples, T, centre, params, true);
     const double alpha = prior ? data_scale(lin, params) : 1.0;
+    const PriorTerm level_prior =
+        prior && params.trust_rotations_at_radius
+            ? rotations_trusted_at_radius(prior_term, lin, alpha, radius, params)
+            : prior_term;
     bool level_converged = false;
     for (int it = 0; it < params.max_iterations; ++it) {
       ++out.iterations;
       Mat6 H = alpha * full(lin.H);
       Vec6 g = alpha * lin.g;
-      prior_term.add(T, H, g);
+      level_prior.add(T, H, g);
       const double top = std::max(H.diagonal().maxCoeff(), 1e-12);
       Mat6 A = H;
       for (int k = 0; k < 6; ++k) A(k, k) += mu * std::max(H(k, k), 1e-6 * top);
@@ -298,8 +302,8 @@ RegisterResult register_samples(const RegistrationTarget& target, const PartialS
       // The trial is linearized whole: most steps are taken, and then it is the next `lin`
       // (the cost is the same sum, with or without the Jacobian).
       Linearization trial = linearize(target, level, samples, T_new, T_new * pivot, params, true);
-      const double cost_new = alpha * trial.cost + prior_term.cost(T_new);
-      const double cost_now = alpha * lin.cost + prior_term.cost(T);
+      const double cost_new = alpha * trial.cost + level_prior.cost(T_new);
+      const double cost_now = alpha * lin.cost + level_prior.cost(T);
       // Coarse levels only need to bring the pose into the next level's basin.
       const double loose = level > 0 ? 0.05 * target.level(level).spec().cell_size : 0.0;
       const bool small =

@@ -111,6 +111,46 @@ TEST(MotionPrior, ItsTranslationIsMeasuredAtItsCentre) {
   EXPECT_LT(evg::mapper::worst_displacement(r.T_working_partial, kTruth, p.cells), 0.002);
 }
 
+TEST(MotionPrior, TheBestFixedRotationIsTrustedAtTheSamplesRadius) {
+  // The guess is the truth turned 1 degree in yaw about the samples' centroid; the prior pins
+  // every other direction there. The result keeps the prior's share of the turn, the samples'
+  // yaw information scaled so that their best-fixed rotation is trusted to registration_sigma
+  // at their RMS radius, or, the former way, by the scale of their best-fixed translation.
+  const Pair p = the_pair(kTruth);
+  RegisterParams params;
+  const auto samples = evg::mapper::prepare_samples(p.partial, params);
+  const evg::mapper::RegistrationTarget target(p.working, params);
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& q : samples.points) c += q;
+  c /= double(samples.points.size());
+  double radius_sq = 0;
+  for (const Vec3& q : samples.points) radius_sq += (q - c).squaredNorm();
+  const double radius = std::sqrt(radius_sq / double(samples.points.size()));
+  const double turn = 1 * kDeg, sigma_yaw = 3 * kDeg, sigma = params.registration_sigma_m;
+  const Pose guess = rotated_about(kTruth * c, turn, Vec3::UnitZ()) * kTruth;
+  MotionPrior m = prior_of(1e-5, 1e-5, c);
+  m.sigma[5] = sigma_yaw;
+  double kept[2] = {0, 0};
+  for (int at_radius : {0, 1}) {
+    params.trust_rotations_at_radius = at_radius == 1;
+    const RegisterResult r = evg::mapper::register_samples(target, samples, guess, params, &m);
+    const Eigen::AngleAxisd left(r.T_working_partial.linear() * kTruth.linear().transpose());
+    kept[at_radius] = left.angle() * (left.axis().z() < 0 ? -1 : 1) / turn;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> t(r.information.topLeftCorner<3, 3>());
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> w(r.information.bottomRightCorner<3, 3>());
+    const double alpha = at_radius ? radius * radius / (sigma * sigma * w.eigenvalues()[2])
+                                   : 1 / (sigma * sigma * t.eigenvalues()[2]);
+    const double prior = 1 / (sigma_yaw * sigma_yaw), data = alpha * r.information(5, 5);
+    const double expected = prior / (prior + data);
+    // Measured: 0.241 of the turn kept against 0.241 expected by information, 0.111 against
+    // 0.127 at the radius.
+    EXPECT_NEAR(kept[at_radius] / expected, 1.0, 0.2)
+        << "kept " << kept[at_radius] << ", expected " << expected << ", at radius " << at_radius;
+  }
+  EXPECT_LT(kept[1], 0.7 * kept[0])
+      << "kept " << kept[0] << " by information, " << kept[1] << " at the radius";
+}
+
 TEST(MotionPrior, ASigmaThatIsNotPositiveIsRefused) {
   const Pair p = the_pair(kTruth);
   MotionPrior m = prior_of(0.01, 0.01);

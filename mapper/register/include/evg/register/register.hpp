@@ -66,11 +66,12 @@ struct RegisterParams {
   /// hallway (seed 1) from 4, 8, 15 and 40 mm (docs/registration.md); point to plane is
   /// trusted further (chosen_registration_sigma) [m]
   double registration_sigma_m = 0.008;
-  /// With a MotionPrior, point to plane only: the samples' best-fixed rotation is trusted to
+  /// With a MotionPrior (every residual): the samples' best-fixed rotation is trusted to
   /// `registration_sigma_m` at their RMS radius, as their best-fixed translation is trusted to
   /// it (the prior's rotation stiffness is scaled to match). Off: rotations are trusted in
   /// proportion to their information beside the translation's best. Chosen on the development
-  /// hallway (docs/registration.md, "Rotations trusted at the samples' radius").
+  /// hallway with seeds 1, 3 and 4 (docs/registration.md, "Rotations trusted at the samples'
+  /// radius").
   bool trust_rotations_at_radius = true;
   double translation_eps = 1e-5;  ///< converged when a step moves less than this [m] ...
   double rotation_eps = 1e-5;     ///< ... and turns less than this [rad]
