@@ -37,7 +37,7 @@ struct MapArgs {
   io::PoseNoise odometry_stated;          ///< odometry_noise parsed (run_map, before any work)
   double registration_sigma = 0;          ///< with registration_sigma_given: --registration-sigma
   bool registration_sigma_given = false;  ///< else chosen_registration_sigma(residual)
-  std::string rotation_trust = "radius";  ///< with --odometry-noise, point to plane
+  std::string rotation_trust = "radius";  ///< with --odometry-noise
   float normalise = mapper::RegisterParams{}.normalised_log_odds;
   std::string prior_probe = "off";
   std::string consistency = "on";
@@ -340,9 +340,9 @@ const RegisterCommand kMap{
            "with --odometry-noise: how far one registration is trusted along the direction it "
            "fixes best [m] (default: 0.008, with --residual plane 0.004)");
        sub.add_option("--rotation-trust", a->rotation_trust,
-                      "with --odometry-noise: radius (the best-fixed "
-                      "rotation trusted to --registration-sigma at the samples' RMS radius) or "
-                      "information (rotations trusted in proportion to their information)")
+                      "with --odometry-noise: radius (the best-fixed rotation trusted to "
+                      "--registration-sigma at the samples' RMS radius) or information "
+                      "(rotations trusted in proportion to their information)")
            ->capture_default_str();
        sub.add_option("--refine-sweeps", a->refine_sweeps,
                       "with --register --samples-from hits: after the stop-by-stop pass, register "

@@ -204,12 +204,15 @@ double data_scale(const Linearization& lin, const RegisterParams& params) {
   return 1.0 / (params.registration_sigma_m * params.registration_sigma_m * top);
 }
 
-// With a MotionPrior: the prior to weigh the samples' cost (times `alpha`, data_scale) against,
-// so that their best-fixed rotation is trusted to registration_sigma at `radius` as their
-// best-fixed translation is to registration_sigma. The cost alpha * samples + prior_t +
-// kappa * prior_r is the same problem as the samples' rotations trusted 1 / kappa times more.
-PriorTerm rotations_trusted_at_radius(const PriorTerm& prior, const Linearization& lin,
-                                      double alpha, double radius, const RegisterParams& params) {
+// With a MotionPrior and trust_rotations_at_radius: the prior to weigh the samples' cost
+// (times `alpha`, data_scale) against, so that their best-fixed rotation is trusted to
+// registration_sigma at `radius` as their best-fixed translation is to registration_sigma. The
+// cost alpha * samples + prior_t + kappa * prior_r is the same problem as the samples' rotations
+// trusted 1 / kappa times more. Otherwise (the weak pull included) `prior` as it is.
+PriorTerm prior_for_samples(const PriorTerm& prior, const Linearization& lin, double alpha,
+                            double radius, const RegisterParams& params,
+                            const MotionPrior* motion) {
+  if (!motion || !params.trust_rotations_at_radius) return prior;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(full(lin.H).bottomRightCorner<3, 3>());
   const double top = es.eigenvalues()[2];
   if (!(alpha > 0 && top > 0)) return prior;
@@ -284,10 +287,7 @@ RegisterResult register_samples(const RegistrationTarget& target, const PartialS
     Vec3 centre = T * pivot;
     lin = linearize(target, level, samples, T, centre, params, true);
     const double alpha = prior ? data_scale(lin, params) : 1.0;
-    const PriorTerm level_prior =
-        prior && params.trust_rotations_at_radius
-            ? rotations_trusted_at_radius(prior_term, lin, alpha, radius, params)
-            : prior_term;
+    const PriorTerm level_prior = prior_for_samples(prior_term, lin, alpha, radius, params, prior);
     bool level_converged = false;
     for (int it = 0; it < params.max_iterations; ++it) {
       ++out.iterations;
@@ -424,10 +424,7 @@ RegisterResult solve_planes(const PlaneTarget& planes, const PartialSamples& sam
       const double alpha = prior ? data_scale(lin, params) : 1.0;
       Mat6 H = alpha * full(lin.H);
       Vec6 g = alpha * lin.g;
-      if (prior && params.trust_rotations_at_radius)
-        rotations_trusted_at_radius(prior_term, lin, alpha, radius, params).add(T, H, g);
-      else
-        prior_term.add(T, H, g);
+      prior_for_samples(prior_term, lin, alpha, radius, params, prior).add(T, H, g);
       const double top = std::max(H.diagonal().maxCoeff(), 1e-12);
       for (int k = 0; k < 6; ++k) H(k, k) += 1e-9 * top;
       const Vec6 d = -H.ldlt().solve(g);
