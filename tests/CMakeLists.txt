@@ -40,6 +40,10 @@ add_test(NAME Architecture.DependenciesFollowTheTable
 add_test(NAME Architecture.CheckerFindsPlantedViolations
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-architecture --self-test)
 
+# scripts/pose-error's split of each step's error along and across the path, on known steps.
+add_test(NAME PoseError.StepErrorsSplitAlongAndAcrossThePath
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/pose-error --self-test)
+
 # The world suite's quick configuration of one world: generate, simulate, calibrate, stereo,
 # map, score, and the table (scripts/suite).
 add_test(NAME Suite.QuickConfigurationOfOneWorld
