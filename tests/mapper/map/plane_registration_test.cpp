@@ -2,7 +2,6 @@
 // registration, and a corridor whose axis the planes report weak.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <random>
 
@@ -10,6 +9,7 @@
 #include "evg/register/plane_target.hpp"
 #include "evg/register/register.hpp"
 #include "evg/testing/evidence_grid_synthetic.hpp"
+#include "evg/testing/yaw_share.hpp"
 
 namespace evg::mapper {
 namespace {
@@ -100,20 +100,6 @@ TEST(PlaneRegistration, ACorridorOfTwoWallsAndAFloorReportsItsAxisWeak) {
   EXPECT_EQ(r.weak[0].name, "x");
 }
 
-// The yaw share the prior keeps when only yaw is free: prior / (prior + samples), the samples'
-// yaw information scaled by alpha as the trust has it.
-double kept_yaw_share(const RegisterResult& r, double sigma_yaw, double radius,
-                      const RegisterParams& params) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> t(r.information.topLeftCorner<3, 3>());
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> w(r.information.bottomRightCorner<3, 3>());
-  const double sigma = params.registration_sigma_m;
-  const double alpha = params.trust_rotations_at_radius
-                           ? radius * radius / (sigma * sigma * w.eigenvalues()[2])
-                           : 1 / (sigma * sigma * t.eigenvalues()[2]);
-  const double data = alpha * r.information(5, 5), prior = 1 / (sigma_yaw * sigma_yaw);
-  return prior / (prior + data);
-}
-
 TEST(PlaneRegistration, WithAPriorTheBestFixedRotationIsTrustedAtTheSamplesRadius) {
   // Exact hits, the first guess turned 1 degree in yaw about the samples' centroid, a prior that
   // pins every other direction. The result keeps the prior's share of the turn: with the
@@ -139,12 +125,8 @@ TEST(PlaneRegistration, WithAPriorTheBestFixedRotationIsTrustedAtTheSamplesRadiu
       room(), 3);
   params.samples = partial.size();
   const PartialSamples samples = prepare_point_samples(partial, room(), params);
-  Vec3 c = Vec3::Zero();
-  for (const Vec3& p : samples.points) c += p;
-  c /= double(samples.points.size());
-  double radius_sq = 0;
-  for (const Vec3& p : samples.points) radius_sq += (p - c).squaredNorm();
-  const double radius = std::sqrt(radius_sq / double(samples.points.size()));
+  const test::Spread spread = test::centroid_and_rms_radius(samples.points);
+  const Vec3 c = spread.centroid;
   const double turn = 1 * kDeg, sigma_yaw = 0.75 * kDeg;
   const Pose yaw =
       Eigen::Translation3d(c) * Eigen::AngleAxisd(turn, Vec3::UnitZ()) * Eigen::Translation3d(-c);
@@ -155,9 +137,9 @@ TEST(PlaneRegistration, WithAPriorTheBestFixedRotationIsTrustedAtTheSamplesRadiu
   for (int at_radius : {0, 1}) {
     params.trust_rotations_at_radius = at_radius == 1;
     const RegisterResult r = register_samples(planes, samples, move * yaw, params, &prior);
-    const Eigen::AngleAxisd left(r.T_working_partial.linear() * move.linear().transpose());
-    kept[at_radius] = left.angle() * (left.axis().z() < 0 ? -1 : 1) / turn;
-    expected[at_radius] = kept_yaw_share(r, sigma_yaw, radius, params);
+    kept[at_radius] = test::yaw_left(r.T_working_partial, move, turn);
+    expected[at_radius] = test::expected_yaw_kept(r.information, params.registration_sigma_m,
+                                                  sigma_yaw, spread.radius, at_radius == 1);
     // Measured: 0.347 of the turn kept against 0.320 expected by information, 0.145 against 0.132
     // at the radius (the expectation is read from the information at the solution).
     EXPECT_NEAR(kept[at_radius] / expected[at_radius], 1.0, 0.15)

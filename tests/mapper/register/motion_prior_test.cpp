@@ -10,6 +10,7 @@
 #include "evg/core/error.hpp"
 #include "evg/register/register.hpp"
 #include "evg/testing/evidence_grid_synthetic.hpp"
+#include "evg/testing/yaw_share.hpp"
 
 namespace {
 
@@ -120,13 +121,9 @@ TEST(MotionPrior, TheBestFixedRotationIsTrustedAtTheSamplesRadius) {
   RegisterParams params;
   const auto samples = evg::mapper::prepare_samples(p.partial, params);
   const evg::mapper::RegistrationTarget target(p.working, params);
-  Vec3 c = Vec3::Zero();
-  for (const Vec3& q : samples.points) c += q;
-  c /= double(samples.points.size());
-  double radius_sq = 0;
-  for (const Vec3& q : samples.points) radius_sq += (q - c).squaredNorm();
-  const double radius = std::sqrt(radius_sq / double(samples.points.size()));
-  const double turn = 1 * kDeg, sigma_yaw = 3 * kDeg, sigma = params.registration_sigma_m;
+  const evg::test::Spread spread = evg::test::centroid_and_rms_radius(samples.points);
+  const Vec3 c = spread.centroid;
+  const double turn = 1 * kDeg, sigma_yaw = 3 * kDeg;
   const Pose guess = rotated_about(kTruth * c, turn, Vec3::UnitZ()) * kTruth;
   MotionPrior m = prior_of(1e-5, 1e-5, c);
   m.sigma[5] = sigma_yaw;
@@ -134,14 +131,9 @@ TEST(MotionPrior, TheBestFixedRotationIsTrustedAtTheSamplesRadius) {
   for (int at_radius : {0, 1}) {
     params.trust_rotations_at_radius = at_radius == 1;
     const RegisterResult r = evg::mapper::register_samples(target, samples, guess, params, &m);
-    const Eigen::AngleAxisd left(r.T_working_partial.linear() * kTruth.linear().transpose());
-    kept[at_radius] = left.angle() * (left.axis().z() < 0 ? -1 : 1) / turn;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> t(r.information.topLeftCorner<3, 3>());
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> w(r.information.bottomRightCorner<3, 3>());
-    const double alpha = at_radius ? radius * radius / (sigma * sigma * w.eigenvalues()[2])
-                                   : 1 / (sigma * sigma * t.eigenvalues()[2]);
-    const double prior = 1 / (sigma_yaw * sigma_yaw), data = alpha * r.information(5, 5);
-    const double expected = prior / (prior + data);
+    kept[at_radius] = evg::test::yaw_left(r.T_working_partial, kTruth, turn);
+    const double expected = evg::test::expected_yaw_kept(r.information, params.registration_sigma_m,
+                                                         sigma_yaw, spread.radius, at_radius == 1);
     // Measured: 0.241 of the turn kept against 0.241 expected by information, 0.111 against
     // 0.127 at the radius.
     EXPECT_NEAR(kept[at_radius] / expected, 1.0, 0.2)
